@@ -29,7 +29,7 @@ class Participant {
   const std::string& role() const;
   void send(Type type, const Time& time, Map data = {});
   // Next message other than a heartbeat. Throws PeerLost when the coupler is gone
-  // or sends ABORT, ProtocolError when its message is malformed (after telling it so).
+  // or sends ABORT, ProtocolError when its message is malformed.
   Message receive();
 
  private:

@@ -1,0 +1,31 @@
+"""The mpsfem wire protocol in Python (protocol/SPEC.md is the contract).
+
+`codec` encodes and decodes messages byte-for-byte like the C++ library;
+`participant` is the solver side (a DEALER with a heartbeat thread).
+"""
+
+from .codec import (
+    PROTOCOL_VERSION,
+    SECONDS_PER_TICK,
+    TYPES,
+    Message,
+    ProtocolError,
+    Time,
+    decode,
+    encode,
+)
+from .participant import Participant, PeerLost, serve
+
+__all__ = [
+    "PROTOCOL_VERSION",
+    "SECONDS_PER_TICK",
+    "TYPES",
+    "Message",
+    "Participant",
+    "PeerLost",
+    "ProtocolError",
+    "Time",
+    "decode",
+    "encode",
+    "serve",
+]
