@@ -79,6 +79,19 @@ std::vector<std::string> Reader::texts(const std::string& key) const {
   return out;
 }
 
+std::vector<std::int64_t> Reader::integers(const std::string& key) const {
+  const Value& v = get(key, "a list of integers");
+  if (!v.is<List>()) throw ProtocolError(field(key), std::string("expected a list of integers, got ") + v.kind());
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < v.as<List>().size(); ++i) {
+    const Value& item = v.as<List>()[i];
+    if (!item.is<std::int64_t>())
+      throw ProtocolError(field(key) + "[" + std::to_string(i) + "]", std::string("expected an integer, got ") + item.kind());
+    out.push_back(item.as<std::int64_t>());
+  }
+  return out;
+}
+
 const FloatArray& Reader::array(const std::string& key, const std::vector<std::int64_t>& shape) const {
   const Value& v = get(key, "a float64 array");
   if (!v.is<FloatArray>()) throw ProtocolError(field(key), std::string("expected a float64 array, got ") + v.kind());

@@ -77,6 +77,7 @@ class Reader {
   double number(const std::string& key) const;  // float or int
   const std::string& text(const std::string& key) const;
   std::vector<std::string> texts(const std::string& key) const;
+  std::vector<std::int64_t> integers(const std::string& key) const;
   // `shape` entries of -1 match any extent; an empty `shape` accepts any shape.
   const FloatArray& array(const std::string& key, const std::vector<std::int64_t>& shape = {}) const;
   Reader map(const std::string& key) const;

@@ -1,0 +1,99 @@
+#include "recorder.hpp"
+
+namespace mpsfem::coupler {
+
+namespace {
+
+std::vector<double> flatten(const std::vector<Vec2>& v) {
+  std::vector<double> out;
+  out.reserve(2 * v.size());
+  for (const Vec2& x : v) out.insert(out.end(), {x.x(), x.y()});
+  return out;
+}
+
+std::vector<std::int64_t> widen(const std::vector<int>& v) { return {v.begin(), v.end()}; }
+
+io::H5Series& prepared(io::H5Series& out, const Settings& s, const Interface& interface, const std::vector<int>& node_of,
+                       const std::string& case_text) {
+  const std::uint64_t n = interface.points.size(), m = interface.nodes.size();
+  out.attribute("protocol", std::int64_t{1});
+  out.attribute("substeps", s.substeps);
+  out.attribute("fluid_dt_ticks", s.fluid_dt_ticks);
+  out.attribute("seconds_per_tick", 1e-9);
+  out.attribute("case", case_text);
+  std::string names;
+  for (const auto& b : interface.bodies) names += (names.empty() ? "" : "\n") + b;
+  out.attribute("bodies", names);
+  out.fixed("fluid/points/position", flatten(interface.points.position), {n, 2});
+  out.fixed("fluid/points/normal", flatten(interface.points.normal), {n, 2});
+  out.fixed("fluid/points/area", interface.points.area, {n});
+  out.fixed("fluid/points/body", widen(interface.points.body), {n});
+  out.fixed("structure/nodes/position", flatten(interface.nodes.position), {m, 2});
+  out.fixed("structure/nodes/body", widen(interface.nodes.body), {m});
+  out.fixed("mapping/node_of_point", widen(node_of), {n});
+  return out;
+}
+
+}  // namespace
+
+Recorder::Recorder(const std::filesystem::path& file, const Settings& s, const Interface& interface,
+                   const std::vector<int>& node_of, const std::string& case_text)
+    : all_(s.recording == Recording::All),
+      out_(file),
+      structure_advance_tick_(prepared(out_, s, interface, node_of, case_text).series("structure/advance/tick", {}, true)),
+      structure_force_(out_.series("structure/advance/force", {interface.nodes.size(), 3})),
+      structure_mean_pressure_(out_.series("structure/advance/mean_pressure", {interface.points.size()})),
+      structure_result_tick_(out_.series("structure/result/tick", {}, true)),
+      structure_displacement_(out_.series("structure/result/displacement", {interface.nodes.size(), 3})),
+      structure_velocity_(out_.series("structure/result/velocity", {interface.nodes.size(), 3})),
+      structure_acceleration_(out_.series("structure/result/acceleration", {interface.nodes.size(), 3})),
+      window_tick_(out_.series("windows/tick", {}, true)),
+      window_jump_(out_.series("windows/position_jump", {})) {
+  if (all_) {
+    const std::uint64_t n = interface.points.size();
+    fluid_advance_tick_ = &out_.series("fluid/advance/tick", {}, true);
+    fluid_advance_window_ = &out_.series("fluid/advance/window", {}, true);
+    fluid_advance_substep_ = &out_.series("fluid/advance/substep", {}, true);
+    fluid_position_ = &out_.series("fluid/advance/position", {n, 2});
+    fluid_velocity_ = &out_.series("fluid/advance/velocity", {n, 2});
+    fluid_result_tick_ = &out_.series("fluid/result/tick", {}, true);
+    fluid_pressure_ = &out_.series("fluid/result/pressure", {n});
+  }
+  out_.start();
+}
+
+void Recorder::fluid_advance(const protocol::Time& time, const PointMotion& motion) {
+  if (!all_) return;
+  fluid_advance_tick_->append(time.tick);
+  fluid_advance_window_->append(time.window);
+  fluid_advance_substep_->append(time.substep);
+  fluid_position_->append(flatten(motion.position));
+  fluid_velocity_->append(flatten(motion.velocity));
+}
+
+void Recorder::fluid_result(const protocol::Time& time, const std::vector<double>& pressure) {
+  if (!all_) return;
+  fluid_result_tick_->append(time.tick);
+  fluid_pressure_->append(pressure);
+}
+
+void Recorder::structure_advance(const protocol::Time& time, const NodalField& force, const std::vector<double>& mean_pressure) {
+  structure_advance_tick_.append(time.tick);
+  structure_force_.append(force.data());
+  structure_mean_pressure_.append(mean_pressure);
+}
+
+void Recorder::structure_result(const protocol::Time& time, const NodalState& state) {
+  structure_result_tick_.append(time.tick);
+  structure_displacement_.append(state.displacement.data());
+  structure_velocity_.append(state.velocity.data());
+  structure_acceleration_.append(state.acceleration.data());
+}
+
+void Recorder::window_done(const protocol::Time& time, double position_jump) {
+  window_tick_.append(time.tick);
+  window_jump_.append(position_jump);
+  out_.flush();
+}
+
+}  // namespace mpsfem::coupler
