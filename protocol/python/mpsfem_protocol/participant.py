@@ -131,17 +131,15 @@ class Participant:
 
 
 def serve(
-    endpoint: str,
-    role: str,
+    participant: Participant,
     hello: dict,
     advance: Callable[[Message], dict],
     configure: Callable[[Message], dict | None] = lambda config: None,
     finish: Callable[[], None] = lambda: None,
-    heartbeat_s: float = 0.25,
-    silence_s: float = 3.0,
 ) -> int:
-    """HELLO -> CONFIG -> ADVANCE/RESULT ... -> BYE; returns the exit code (0 after BYE)."""
-    participant = Participant(endpoint, role, heartbeat_s, silence_s)
+    """HELLO -> CONFIG -> ADVANCE/RESULT ... -> BYE; returns the exit code (0 after BYE).
+    Closes the participant when done."""
+    role = participant.role
 
     def fail(what: str) -> int:
         print(f"{role}: {what}", file=sys.stderr, flush=True)

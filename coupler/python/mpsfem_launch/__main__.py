@@ -1,0 +1,29 @@
+"""Entry point behind ./mpsfem: `python -m mpsfem_launch run [CASE] [--output DIR]`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .bench import BENCHMARKS, run_benchmark
+from .run import run_case
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="mpsfem")
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("run", help="run a case (no case: the built-in demo)")
+    run.add_argument("case", nargs="?", type=Path)
+    run.add_argument("--output", type=Path, help="output folder (default: [run] output, or runs/<name>)")
+    bench = commands.add_parser("bench", help="benchmarks that print figures")
+    bench.add_argument("what", choices=sorted(BENCHMARKS))
+    bench.add_argument("args", nargs=argparse.REMAINDER)
+    args = parser.parse_args(argv)
+    if args.command == "run":
+        return run_case(args.case, args.output.resolve() if args.output else None)
+    return run_benchmark(args.what, args.args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,88 @@
+"""Child processes of a run: started with their logs in the output folder, watched,
+and stopped together."""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import subprocess
+import threading
+from collections import deque
+from pathlib import Path
+from typing import Callable
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent() -> None:
+    # A child must not outlive the launcher, even if the launcher is killed outright.
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+class Process:
+    """One participant: its output goes to logs/<role>.log; lines starting with
+    '@progress ' are handed to `on_progress` instead."""
+
+    def __init__(self, role: str, command: list[str], log: Path, on_progress: Callable[[str], None] | None = None):
+        self.role = role
+        self.command = command
+        self.log = log
+        self.tail: deque[str] = deque(maxlen=12)
+        log.parent.mkdir(parents=True, exist_ok=True)
+        self._log_file = open(log, "w", buffering=1)
+        self._log_file.write("$ " + " ".join(command) + "\n")
+        self.popen = subprocess.Popen(
+            command,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            text=True,
+            bufsize=1,
+            start_new_session=True,
+            preexec_fn=_die_with_parent,
+        )
+        self._on_progress = on_progress
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        assert self.popen.stdout is not None
+        for line in self.popen.stdout:
+            if line.startswith("@progress ") and self._on_progress:
+                self._on_progress(line)
+                continue
+            self._log_file.write(line)
+            self.tail.append(line.rstrip("\n"))
+
+    def poll(self) -> int | None:
+        return self.popen.poll()
+
+    def finish_log(self) -> None:
+        self._reader.join(timeout=2.0)
+        self._log_file.close()
+
+    def stop(self, grace_s: float = 2.0) -> None:
+        if self.popen.poll() is not None:
+            return
+        self.popen.send_signal(signal.SIGTERM)
+        try:
+            self.popen.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            self.popen.kill()
+            self.popen.wait()
+
+    def describe_exit(self) -> str:
+        code = self.popen.returncode
+        if code is None:
+            return "still running"
+        if code < 0:
+            return f"killed by {signal.Signals(-code).name}"
+        return f"exit {code}"
+
+
+def stop_all(processes: list[Process]) -> None:
+    for p in processes:
+        p.stop()
+    for p in processes:
+        p.finish_log()

@@ -1,0 +1,123 @@
+"""`./mpsfem run CASE`: start the processes a scene needs and see them through."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from .processes import Process, stop_all
+from .progress import Progress
+from .scene import COUPLER, ROOT, CaseError, Scene, load_scene
+
+DEMO = ROOT / "cases" / "demo.toml"
+
+
+def say(text: str) -> None:
+    print(f"mpsfem: {text}", file=sys.stderr, flush=True)
+
+
+def _wait_for_participants_file(path: Path, coupler: Process, timeout_s: float = 30.0) -> dict:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if path.exists():
+            return json.loads(path.read_text())
+        if coupler.poll() is not None:
+            return {}
+        time.sleep(0.02)
+    return {}
+
+
+def _clear_h5_flags(output: Path) -> None:
+    # A writer that died leaves its SWMR flag set; clear it so every HDF5 tool opens the file.
+    if shutil.which("h5clear") is None:
+        return
+    for file in output.glob("*.h5"):
+        subprocess.run(["h5clear", "-s", str(file)], capture_output=True)
+
+
+def _start(scene: Scene, progress: Progress) -> tuple[list[Process], float]:
+    logs = scene.output / "logs"
+    base = ["--case", str(scene.case), "--output", str(scene.output)]
+    if not scene.coupled:
+        return [Process("fluid", [*scene.fluid, *base], logs / "fluid.log", progress.update)], 3.0
+    participants_file = scene.output / "participants.json"
+    participants_file.unlink(missing_ok=True)
+    coupler = Process("coupler", [*COUPLER, *base, "--participants-file", str(participants_file)], logs / "coupler.log", progress.update)
+    settings = _wait_for_participants_file(participants_file, coupler)
+    if not settings:
+        return [coupler], 0.0
+    flags = [
+        "--endpoint", settings["endpoint"],
+        "--heartbeat", str(settings["heartbeat"]),
+        "--silence", str(settings["silence_timeout"]),
+        "--step-timeout", str(settings["step_timeout"]),
+    ]
+    fluid = Process("fluid", [*scene.fluid, *base, *flags], logs / "fluid.log")
+    structure = Process("structure", [*scene.structure, *base, *flags], logs / "structure.log")
+    return [coupler, fluid, structure], float(settings["silence_timeout"])
+
+
+def _report_failure(processes: list[Process], first: Process, scene: Scene) -> None:
+    say(f"run failed: {first.role} stopped first ({first.describe_exit()})")
+    for p in processes:
+        last = next((line for line in reversed(p.tail) if line.strip()), "")
+        say(f"  {p.role:9s} {p.describe_exit():18s} {last}")
+    say(f"last lines of {first.log}:")
+    for line in list(first.tail)[-10:]:
+        print(f"    {line}", file=sys.stderr)
+    say(f"outputs written so far are in {scene.output}")
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def run_case(case: Path | None, output: Path | None = None) -> int:
+    case = case or DEMO
+    try:
+        scene = load_scene(case, output)
+    except CaseError as e:
+        say(str(e))
+        return 2
+    scene.output.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(scene.case, scene.output / "case.toml")
+    kind = "coupled: coupler + fluid + structure" if scene.coupled else "fluid only"
+    say(f"running {scene.name} ({kind}); outputs in {scene.output}")
+
+    progress = Progress(scene.name)
+    processes: list[Process] = []
+    signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        processes, silence_s = _start(scene, progress)
+        first_failure, failed_at = None, 0.0
+        while True:
+            codes = [p.poll() for p in processes]
+            if first_failure is None:
+                first_failure = next((p for p, c in zip(processes, codes) if c not in (None, 0)), None)
+                failed_at = time.monotonic()
+            if all(c is not None for c in codes):
+                break
+            # The others notice a failure within the liveness timeout; past that, stop them.
+            if first_failure is not None and time.monotonic() - failed_at > silence_s + 2.0:
+                break
+            time.sleep(0.05)
+    except KeyboardInterrupt:
+        progress.close()
+        stop_all(processes)
+        _clear_h5_flags(scene.output)
+        say(f"interrupted; stopped {', '.join(p.role for p in processes)}; outputs so far are in {scene.output}")
+        return 130
+    stop_all(processes)
+    progress.close()
+    failed = [p for p in processes if p.popen.returncode != 0]
+    if failed:
+        _clear_h5_flags(scene.output)
+        _report_failure(processes, first_failure or failed[0], scene)
+        return 1
+    say(f"done in {time.monotonic() - progress.started:.1f} s; outputs in {scene.output}")
+    return 0

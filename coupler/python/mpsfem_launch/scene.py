@@ -1,0 +1,88 @@
+"""What a case asks for: which processes run, with which programs."""
+
+from __future__ import annotations
+
+import os
+import sys
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(os.environ.get("MPSFEM_ROOT", Path(__file__).resolve().parents[3]))
+BUILD = Path(os.environ.get("MPSFEM_BUILD", ROOT / "build"))
+
+# The top-level sections a case may have, and who reads them (cases/FORMAT.md).
+SECTIONS = {"run", "time", "coupling", "fluid", "structure", "bodies", "tank", "water", "waves", "probes"}
+
+# Programs that speak the protocol, by the name a case gives in `solver`.
+FLUID_SOLVERS = {
+    "mps": [str(BUILD / "fluid-mps" / "mpsfem-fluid")],
+    "fake-pressure": [sys.executable, str(ROOT / "tests" / "fakes" / "fake_fluid.py")],
+}
+STRUCTURE_SOLVERS = {
+    "fem-beam": [str(BUILD / "structure-fem" / "mpsfem-structure")],
+    "fake-sdof": [str(BUILD / "tests" / "fake-structure")],
+}
+COUPLER = [str(BUILD / "coupler" / "mpsfem-coupler")]
+
+
+class CaseError(Exception):
+    """A case the launcher cannot run; the message names the file and key."""
+
+
+@dataclass
+class Scene:
+    case: Path
+    name: str
+    output: Path
+    coupled: bool
+    fluid: list[str]
+    structure: list[str] = field(default_factory=list)
+
+
+def _solver_command(case_path: Path, section: dict, name: str, known: dict[str, list[str]]) -> list[str]:
+    solver = section.get("solver")
+    if solver is None:
+        raise CaseError(f"{case_path}: {name}.solver: missing (expected one of {', '.join(sorted(known))}, or \"external\")")
+    if solver == "external":
+        command = section.get("command")
+        if not (isinstance(command, list) and command and all(isinstance(c, str) for c in command)):
+            raise CaseError(f'{case_path}: {name}.command: solver = "external" needs command = ["program", "arg", ...]')
+        return [str((case_path.parent / command[0]).resolve()) if command[0].startswith(".") else command[0], *command[1:]]
+    if solver not in known:
+        raise CaseError(
+            f'{case_path}: {name}.solver: = "{solver}": expected one of {", ".join(sorted(known))}, or "external"'
+        )
+    return known[solver]
+
+
+def load_scene(case_path: Path, output: Path | None = None) -> Scene:
+    try:
+        with open(case_path, "rb") as f:
+            case = tomllib.load(f)
+    except FileNotFoundError:
+        raise CaseError(f"{case_path}: no such case file") from None
+    except tomllib.TOMLDecodeError as e:
+        raise CaseError(f"{case_path}: {e}") from None
+    for section in case:
+        if section not in SECTIONS:
+            raise CaseError(f"{case_path}: {section}: unknown section (expected one of {', '.join(sorted(SECTIONS))})")
+    run = case.get("run", {})
+    for key in run:
+        if key not in ("name", "output"):
+            raise CaseError(f"{case_path}: run.{key}: unknown key (run reads: \"name\", \"output\")")
+    name = str(run.get("name", case_path.stem))
+    if output is None:
+        output = Path(run["output"]) if "output" in run else ROOT / "runs" / name
+        if not output.is_absolute():
+            output = ROOT / output
+    if "fluid" not in case:
+        raise CaseError(f"{case_path}: fluid: missing (every scene has a fluid)")
+    fluid = _solver_command(case_path, case["fluid"], "fluid", FLUID_SOLVERS)
+    coupled = any(body.get("flexible", False) for body in case.get("bodies", []))
+    structure: list[str] = []
+    if coupled:
+        if "structure" not in case:
+            raise CaseError(f"{case_path}: structure: missing (a flexible body needs a structure solver)")
+        structure = _solver_command(case_path, case["structure"], "structure", STRUCTURE_SOLVERS)
+    return Scene(case_path.resolve(), name, output, coupled, fluid, structure)

@@ -1,0 +1,95 @@
+"""An analytic fluid participant: the interface points lie on the underside of each
+flexible body and feel a prescribed pressure plus a spring term,
+
+    p_j(t) = p0 sin(2 pi f t) + stiffness * (y_ref_j - y_j(t)),
+
+so the coupled problem has a known answer. Dummy points (area 0) along the centre
+line are moved but carry no load.
+
+Case keys: [fluid] solver = "fake-pressure"; [fluid.fake] p0 [Pa], frequency [Hz],
+stiffness [Pa/m], spacing [m].
+Fault injection for tests: [fluid.fake] hang_at_step = N (stop answering at step N while
+heartbeats go on), malformed_at_step = N (send bytes that are not a message at step N).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+import tomllib
+
+import numpy as np
+
+from mpsfem_protocol import Message, Participant, serve
+
+
+def interface_points(case: dict, spacing: float):
+    bodies = [b for b in case.get("bodies", []) if b.get("flexible", False)]
+    names, position, normal, area, body = [], [], [], [], []
+    for index, b in enumerate(bodies):
+        names.append(b["name"])
+        start, end, thickness = np.array(b["start"], float), np.array(b["end"], float), float(b["thickness"])
+        along = end - start
+        length = float(np.linalg.norm(along))
+        direction = along / length
+        down = np.array([direction[1], -direction[0]])  # the underside's outward normal
+        count = max(1, int(round(length / spacing)))
+        for i in range(count):
+            s = (i + 0.5) / count
+            centre = start + s * along
+            for offset, n, a in ((0.5 * thickness, down, length / count), (0.0, np.zeros(2), 0.0)):
+                position.append(centre + offset * down)
+                normal.append(n)
+                area.append(a)
+                body.append(index)
+    return names, np.array(position), np.array(normal), np.array(area), body
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--case", required=True)
+    parser.add_argument("--output")
+    parser.add_argument("--endpoint", required=True)
+    parser.add_argument("--heartbeat", type=float, default=0.25)
+    parser.add_argument("--silence", type=float, default=3.0)
+    parser.add_argument("--step-timeout", type=float, default=600.0)
+    args = parser.parse_args()
+
+    with open(args.case, "rb") as f:
+        case = tomllib.load(f)
+    fake = case["fluid"]["fake"]
+    p0, frequency = float(fake["p0"]), float(fake["frequency"])
+    stiffness, spacing = float(fake.get("stiffness", 0.0)), float(fake.get("spacing", 0.01))
+    hang_at, malformed_at = int(fake.get("hang_at_step", -1)), int(fake.get("malformed_at_step", -1))
+    names, position, normal, area, body = interface_points(case, spacing)
+    reference_y = position[:, 1].copy()
+    hello = {
+        "role": "fluid",
+        "solver": "fake-pressure",
+        "bodies": names,
+        "points": {"position": position, "normal": normal, "area": area, "body": body},
+    }
+    participant = Participant(args.endpoint, "fluid", args.heartbeat, args.silence)
+    steps = 0
+
+    def advance(message: Message) -> dict:
+        nonlocal steps
+        steps += 1
+        if steps == hang_at:
+            while True:  # alive (heartbeats continue) but never answers
+                time.sleep(1.0)
+        if steps == malformed_at:
+            participant.send_raw(b"\xc1 this is not msgpack")
+        y = message.data["position"][:, 1]
+        t = message.time.seconds
+        pressure = p0 * math.sin(2.0 * math.pi * frequency * t) + stiffness * (reference_y - y)
+        pressure[area == 0.0] = 0.0
+        return {"pressure": pressure}
+
+    return serve(participant, hello, advance)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
