@@ -1,13 +1,13 @@
 """An analytic fluid participant: the interface points lie on the underside of each
 flexible body and feel a prescribed pressure plus a spring term,
 
-    p_j(t) = p0 sin(2 pi f t) + stiffness * (y_ref_j - y_j(t)),
+    p_j(t) = mean + p0 sin(2 pi f t) + stiffness * (y_ref_j - y_j(t)),
 
 so the coupled problem has a known answer. Dummy points (area 0) along the centre
 line are moved but carry no load.
 
-Case keys: [fluid] solver = "fake-pressure"; [fluid.fake] p0 [Pa], frequency [Hz],
-stiffness [Pa/m], spacing [m].
+Case keys: [fluid] solver = "fake-pressure"; [fluid.fake] mean [Pa], p0 [Pa],
+frequency [Hz], stiffness [Pa/m], spacing [m].
 Fault injection for tests: [fluid.fake] hang_at_step = N (stop answering at step N while
 heartbeats go on), malformed_at_step = N (send bytes that are not a message at step N).
 """
@@ -60,7 +60,12 @@ def main() -> int:
     with open(args.case, "rb") as f:
         case = tomllib.load(f)
     fake = case["fluid"]["fake"]
-    p0, frequency = float(fake["p0"]), float(fake["frequency"])
+    known = {"mean", "p0", "frequency", "stiffness", "spacing", "hang_at_step", "malformed_at_step"}
+    for key in fake:
+        if key not in known:
+            print(f"fluid: {args.case}: fluid.fake.{key}: unknown key (expected one of {', '.join(sorted(known))})", file=sys.stderr)
+            return 2
+    mean, p0, frequency = float(fake.get("mean", 0.0)), float(fake.get("p0", 0.0)), float(fake.get("frequency", 0.0))
     stiffness, spacing = float(fake.get("stiffness", 0.0)), float(fake.get("spacing", 0.01))
     hang_at, malformed_at = int(fake.get("hang_at_step", -1)), int(fake.get("malformed_at_step", -1))
     names, position, normal, area, body = interface_points(case, spacing)
@@ -84,7 +89,7 @@ def main() -> int:
             participant.send_raw(b"\xc1 this is not msgpack")
         y = message.data["position"][:, 1]
         t = message.time.seconds
-        pressure = p0 * math.sin(2.0 * math.pi * frequency * t) + stiffness * (reference_y - y)
+        pressure = mean + p0 * math.sin(2.0 * math.pi * frequency * t) + stiffness * (reference_y - y)
         pressure[area == 0.0] = 0.0
         return {"pressure": pressure}
 

@@ -1,0 +1,74 @@
+// The discretised structure: every flexible body is a straight beam meshed into
+// equal elements; bodies are independent (no shared nodes). Nodes of all bodies
+// are numbered consecutively, body by body, from each body's start to its end.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "mpsfem/structure/beam_element.hpp"
+#include "mpsfem/structure/damping.hpp"
+
+namespace mpsfem::structure {
+
+inline constexpr int kDofsPerNode = 3;  // u, v, theta
+
+// clamped: u, v, theta fixed. pinned: u, v fixed. roller: the displacement normal to the
+// beam axis is fixed; the node slides along the axis and rotates freely. free: nothing.
+enum class Support { Clamped, Pinned, Roller, Free };
+
+// Plane stress uses E; plane strain (a plate strip in cylindrical bending) uses E / (1 - nu^2).
+enum class PlaneModel { Stress, Strain };
+
+struct Material {
+  double E = 0.0;
+  double nu = 0.0;
+  double density = 0.0;
+};
+
+struct BodySpec {
+  std::string name;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  double thickness = 0.0;  // m; the section is thickness x unit width
+  Material material;
+  PlaneModel plane = PlaneModel::Stress;
+  int elements = 1;
+  Support start_support = Support::Clamped;
+  Support end_support = Support::Free;
+  bool nonlinear = false;  // corotational large-displacement formulation
+  RayleighCoefficients damping;
+};
+
+BeamSection section_of(const BodySpec& body);
+
+struct BeamElement {
+  int nodes[2];
+  int body;
+  BeamSection section;
+  ElementGeometry geometry;
+};
+
+struct NodeSupport {
+  int node;
+  Support type;
+  Eigen::Vector2d roller_normal;  // unit normal of the blocked direction (roller only)
+};
+
+struct BeamModel {
+  explicit BeamModel(std::vector<BodySpec> bodies);
+
+  int node_count() const { return static_cast<int>(positions.size()); }
+  int dof_count() const { return kDofsPerNode * node_count(); }
+  bool nonlinear() const;
+
+  std::vector<BodySpec> bodies;
+  std::vector<Eigen::Vector2d> positions;  // reference node positions
+  std::vector<int> node_body;
+  std::vector<int> first_node;             // per body
+  std::vector<BeamElement> elements;
+  std::vector<NodeSupport> supports;
+};
+
+}  // namespace mpsfem::structure

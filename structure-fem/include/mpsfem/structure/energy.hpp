@@ -1,0 +1,44 @@
+// Energy balance of a time integration: kinetic + strain + dissipated - external work
+// - initial energy stays zero. Work and dissipation per step use the trapezoidal
+// averages dy.(F_t + F_t+dt)/2 and dy.C(v_t + v_t+dt)/2, with which the balance is
+// exact for a linear system under average-acceleration Newmark (beta 1/4, gamma 1/2);
+// other parameters show their algorithmic dissipation in balance_error().
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "mpsfem/structure/newmark.hpp"
+#include "mpsfem/structure/system.hpp"
+
+namespace mpsfem::structure {
+
+struct Energies {
+  double kinetic = 0.0;
+  double strain = 0.0;
+  double damping = 0.0;   // dissipated since t = 0
+  double external = 0.0;  // work done by the loads since t = 0
+};
+
+class EnergyAccount {
+ public:
+  EnergyAccount(const StructuralSystem& system, const DynamicState& initial, const Eigen::VectorXd& initial_force);
+
+  // Books the step from the previous state (the last one recorded) to `now` under `force` at its end.
+  void record(const DynamicState& now, const Eigen::VectorXd& force);
+
+  const Energies& energies() const { return energies_; }
+  double initial_energy() const { return initial_energy_; }
+  // kinetic + strain + damping - external - initial: zero up to round-off when exact.
+  double balance_error() const;
+
+ private:
+  void measure(const DynamicState& state);
+
+  const StructuralSystem& system_;
+  DynamicState previous_;
+  Eigen::VectorXd previous_force_;
+  Energies energies_;
+  double initial_energy_ = 0.0;
+};
+
+}  // namespace mpsfem::structure

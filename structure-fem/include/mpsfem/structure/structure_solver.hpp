@@ -1,0 +1,47 @@
+// The structure as the executable drives it: the beam model, its reduced system, the
+// Newmark integrator and the energy account, all in full nodal arrays (m x 3 rows of
+// u, v, theta / Fx, Fy, Mz). Self weight is added to every external load.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "mpsfem/structure/beam_model.hpp"
+#include "mpsfem/structure/energy.hpp"
+#include "mpsfem/structure/newmark.hpp"
+#include "mpsfem/structure/system.hpp"
+
+namespace mpsfem::structure {
+
+class StructureSolver {
+ public:
+  StructureSolver(std::vector<BodySpec> bodies, NewmarkParameters newmark, NewtonSettings newton,
+                  Eigen::Vector2d gravity);
+  StructureSolver(const StructureSolver&) = delete;  // system_ refers to model_
+  StructureSolver& operator=(const StructureSolver&) = delete;
+
+  // At rest and undeformed at t = 0 under `external` (the acceleration balances it).
+  void start(double dt, const Eigen::VectorXd& external);
+  // One step of size dt ending under `external`.
+  StepReport advance(double dt, const Eigen::VectorXd& external);
+
+  const BeamModel& model() const { return model_; }
+  Eigen::VectorXd displacement() const { return system_.expand(integrator().state().displacement); }
+  Eigen::VectorXd velocity() const { return system_.expand(integrator().state().velocity); }
+  Eigen::VectorXd acceleration() const { return system_.expand(integrator().state().acceleration); }
+  const EnergyAccount& energy() const { return *energy_; }
+
+ private:
+  const Newmark& integrator() const;
+  Eigen::VectorXd reduced_load(const Eigen::VectorXd& external) const;
+
+  BeamModel model_;
+  BeamSystem system_;
+  NewmarkParameters newmark_;
+  NewtonSettings newton_;
+  Eigen::VectorXd gravity_load_;
+  std::optional<Newmark> integrator_;
+  std::optional<EnergyAccount> energy_;
+};
+
+}  // namespace mpsfem::structure

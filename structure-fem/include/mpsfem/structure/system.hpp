@@ -1,0 +1,59 @@
+// Equations of motion M a + C v + f_int(y) = F on the free dofs, as the time
+// integrator and the static solver see them.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+
+#include "mpsfem/structure/assembly.hpp"
+
+namespace mpsfem::structure {
+
+class StructuralSystem {
+ public:
+  virtual ~StructuralSystem() = default;
+  virtual const SparseMatrix& mass() const = 0;
+  virtual const SparseMatrix& damping() const = 0;
+  virtual const SparseMatrix& stiffness() const = 0;  // linear (reference-configuration) stiffness
+  virtual bool nonlinear() const = 0;
+  // f_int(y), its tangent (when asked) and the strain energy.
+  virtual InternalForce internal_force(const Eigen::VectorXd& y, bool with_tangent) const;
+  int size() const { return static_cast<int>(mass().rows()); }
+};
+
+// Given matrices: f_int = K y.
+class LinearSystem : public StructuralSystem {
+ public:
+  LinearSystem(SparseMatrix mass, SparseMatrix damping, SparseMatrix stiffness);
+  const SparseMatrix& mass() const override { return mass_; }
+  const SparseMatrix& damping() const override { return damping_; }
+  const SparseMatrix& stiffness() const override { return stiffness_; }
+  bool nonlinear() const override { return false; }
+
+ private:
+  SparseMatrix mass_, damping_, stiffness_;
+};
+
+// A BeamModel reduced to its free dofs by the constraint basis T (full = T free).
+// Damping uses the reference stiffness (C is constant also in nonlinear runs).
+class BeamSystem : public StructuralSystem {
+ public:
+  explicit BeamSystem(const BeamModel& model);
+  const SparseMatrix& mass() const override { return mass_; }
+  const SparseMatrix& damping() const override { return damping_; }
+  const SparseMatrix& stiffness() const override { return stiffness_; }
+  bool nonlinear() const override { return model_.nonlinear(); }
+  InternalForce internal_force(const Eigen::VectorXd& y, bool with_tangent) const override;
+
+  const BeamModel& model() const { return model_; }
+  const SparseMatrix& basis() const { return basis_; }
+  Eigen::VectorXd expand(const Eigen::VectorXd& free) const { return basis_ * free; }
+  Eigen::VectorXd restrict(const Eigen::VectorXd& full) const { return basis_.transpose() * full; }
+
+ private:
+  const BeamModel& model_;
+  SparseMatrix basis_;
+  SparseMatrix mass_, damping_, stiffness_;
+};
+
+}  // namespace mpsfem::structure

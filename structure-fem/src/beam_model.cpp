@@ -1,0 +1,42 @@
+#include "mpsfem/structure/beam_model.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mpsfem::structure {
+
+BeamSection section_of(const BodySpec& body) {
+  const double modulus =
+      body.plane == PlaneModel::Strain ? body.material.E / (1.0 - body.material.nu * body.material.nu) : body.material.E;
+  const double t = body.thickness;
+  return {modulus * t, modulus * t * t * t / 12.0, body.material.density * t};
+}
+
+BeamModel::BeamModel(std::vector<BodySpec> bodies_) : bodies(std::move(bodies_)) {
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    const BodySpec& body = bodies[b];
+    if (body.elements < 1) throw std::invalid_argument("body " + body.name + ": needs at least one element");
+    if ((body.end - body.start).norm() <= 0.0) throw std::invalid_argument("body " + body.name + ": start == end");
+    const int first = node_count();
+    first_node.push_back(first);
+    for (int i = 0; i <= body.elements; ++i) {
+      const double s = static_cast<double>(i) / body.elements;
+      positions.push_back((1.0 - s) * body.start + s * body.end);
+      node_body.push_back(b);
+    }
+    const BeamSection section = section_of(body);
+    for (int e = 0; e < body.elements; ++e)
+      elements.push_back({{first + e, first + e + 1}, b, section, {positions[first + e], positions[first + e + 1]}});
+
+    const Eigen::Vector2d axis = (body.end - body.start).normalized();
+    const Eigen::Vector2d normal(-axis.y(), axis.x());
+    for (auto [node, type] : {std::pair{first, body.start_support}, std::pair{first + body.elements, body.end_support}})
+      if (type != Support::Free) supports.push_back({node, type, normal});
+  }
+}
+
+bool BeamModel::nonlinear() const {
+  return std::any_of(bodies.begin(), bodies.end(), [](const BodySpec& b) { return b.nonlinear; });
+}
+
+}  // namespace mpsfem::structure

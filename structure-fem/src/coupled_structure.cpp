@@ -1,0 +1,72 @@
+#include "coupled_structure.hpp"
+
+#include <fmt/format.h>
+
+namespace mpsfem::structure {
+
+namespace {
+
+using protocol::FloatArray;
+using protocol::List;
+using protocol::Map;
+
+FloatArray nodal_array(const Eigen::VectorXd& full, std::uint64_t columns) {
+  return FloatArray({static_cast<std::uint64_t>(full.size()) / columns, columns},
+                    std::vector<double>(full.data(), full.data() + full.size()));
+}
+
+}  // namespace
+
+CoupledStructure::CoupledStructure(const StructureCase& setup, std::filesystem::path output_file)
+    : solver_(setup.bodies, setup.newmark, setup.newton, setup.gravity), output_file_(std::move(output_file)) {}
+
+Map CoupledStructure::hello() {
+  const BeamModel& model = solver_.model();
+  List bodies, node_body;
+  for (const BodySpec& body : model.bodies) bodies.emplace_back(body.name);
+  for (int b : model.node_body) node_body.emplace_back(b);
+  Eigen::VectorXd positions(2 * model.node_count());
+  for (int n = 0; n < model.node_count(); ++n) positions.segment<2>(2 * n) = model.positions[n];
+  return {{"role", "structure"},
+          {"solver", "fem-beam"},
+          {"bodies", bodies},
+          {"nodes", Map{{"position", nodal_array(positions, 2)}, {"body", node_body}}},
+          {"dofs", List{"u", "v", "theta"}}};
+}
+
+std::optional<Map> CoupledStructure::configure(const protocol::Message& config) {
+  const protocol::Reader data = config.reader();
+  const double dt = data.number("dt");
+  if (!(dt > 0.0)) throw protocol::ProtocolError(data.field("dt"), "must be positive");
+  const Eigen::VectorXd no_load = Eigen::VectorXd::Zero(solver_.model().dof_count());
+  // The fluid load at t = 0 is not known yet: start at rest under self weight alone.
+  solver_.start(dt, no_load);
+  output_ = std::make_unique<StructureOutput>(output_file_, solver_.model(), "coupled");
+  output_->record(0, solver_, no_load, 0);
+  tick_ = 0;
+  return state();
+}
+
+Map CoupledStructure::advance(const protocol::Message& message) {
+  const int nodes = solver_.model().node_count();
+  const FloatArray& force = message.reader().array("force", {nodes, 3});
+  if (message.time.tick <= tick_)
+    throw protocol::ProtocolError("time.tick", fmt::format("= {}: not after the previous step's end {} (the structure "
+                                                           "does not repeat steps)", message.time.tick, tick_));
+  const double dt = static_cast<double>(message.time.tick - tick_) * protocol::kSecondsPerTick;
+  const Eigen::VectorXd load = Eigen::Map<const Eigen::VectorXd>(force.values.data(), 3 * nodes);
+  const StepReport report = solver_.advance(dt, load);
+  tick_ = message.time.tick;
+  output_->record(tick_, solver_, load, report.iterations);
+  return state();
+}
+
+void CoupledStructure::finish() { output_.reset(); }
+
+Map CoupledStructure::state() const {
+  return {{"displacement", nodal_array(solver_.displacement(), 3)},
+          {"velocity", nodal_array(solver_.velocity(), 3)},
+          {"acceleration", nodal_array(solver_.acceleration(), 3)}};
+}
+
+}  // namespace mpsfem::structure

@@ -1,0 +1,35 @@
+// The structure's side of a coupled run (protocol::Solver): HELLO describes the nodes,
+// CONFIG starts the integrator at rest, each ADVANCE is one Newmark step under the
+// fluid's nodal loads.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "mpsfem/protocol/participant.hpp"
+#include "mpsfem/structure/structure_case.hpp"
+#include "mpsfem/structure/structure_solver.hpp"
+#include "structure_output.hpp"
+
+namespace mpsfem::structure {
+
+class CoupledStructure : public protocol::Solver {
+ public:
+  CoupledStructure(const StructureCase& setup, std::filesystem::path output_file);
+
+  protocol::Map hello() override;
+  std::optional<protocol::Map> configure(const protocol::Message& config) override;
+  protocol::Map advance(const protocol::Message& advance) override;
+  void finish() override;
+
+ private:
+  protocol::Map state() const;
+
+  StructureSolver solver_;
+  std::filesystem::path output_file_;
+  std::unique_ptr<StructureOutput> output_;
+  std::int64_t tick_ = 0;  // end of the last completed step
+};
+
+}  // namespace mpsfem::structure

@@ -1,0 +1,30 @@
+#include "mpsfem/structure/energy.hpp"
+
+namespace mpsfem::structure {
+
+EnergyAccount::EnergyAccount(const StructuralSystem& system, const DynamicState& initial,
+                             const Eigen::VectorXd& initial_force)
+    : system_(system), previous_(initial), previous_force_(initial_force) {
+  measure(initial);
+  initial_energy_ = energies_.kinetic + energies_.strain;
+}
+
+void EnergyAccount::measure(const DynamicState& state) {
+  energies_.kinetic = 0.5 * state.velocity.dot(system_.mass() * state.velocity);
+  energies_.strain = system_.internal_force(state.displacement, false).strain_energy;
+}
+
+void EnergyAccount::record(const DynamicState& now, const Eigen::VectorXd& force) {
+  const Eigen::VectorXd increment = now.displacement - previous_.displacement;
+  energies_.external += 0.5 * increment.dot(previous_force_ + force);
+  energies_.damping += 0.5 * increment.dot(system_.damping() * (previous_.velocity + now.velocity));
+  measure(now);
+  previous_ = now;
+  previous_force_ = force;
+}
+
+double EnergyAccount::balance_error() const {
+  return energies_.kinetic + energies_.strain + energies_.damping - energies_.external - initial_energy_;
+}
+
+}  // namespace mpsfem::structure

@@ -1,0 +1,99 @@
+#include "mpsfem/structure/newmark.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+
+namespace mpsfem::structure {
+
+NewmarkCoefficients::NewmarkCoefficients(const NewmarkParameters& p, double dt)
+    : a0(1.0 / (p.beta * dt * dt)),
+      a1(p.gamma / (p.beta * dt)),
+      a2(1.0 / (p.beta * dt)),
+      a3(1.0 / (2.0 * p.beta) - 1.0),
+      a4(p.gamma / p.beta - 1.0),
+      a5(dt / 2.0 * (p.gamma / p.beta - 2.0)),
+      a6(dt * (1.0 - p.gamma)),
+      a7(p.gamma * dt) {}
+
+DynamicState initial_state(const StructuralSystem& system, Eigen::VectorXd displacement, Eigen::VectorXd velocity,
+                           const Eigen::VectorXd& force) {
+  SparseCholesky mass;
+  mass.factorize(system.mass());
+  const Eigen::VectorXd unbalanced =
+      force - system.internal_force(displacement, false).force - system.damping() * velocity;
+  Eigen::VectorXd acceleration = mass.solve(unbalanced);
+  return {std::move(displacement), std::move(velocity), std::move(acceleration)};
+}
+
+Newmark::Newmark(const StructuralSystem& system, double dt, DynamicState initial, NewmarkParameters parameters,
+                 NewtonSettings newton)
+    : system_(system), parameters_(parameters), newton_(newton), dt_(dt), coefficients_(parameters, dt),
+      state_(std::move(initial)) {
+  if (!(parameters.beta > 0.0) || !(parameters.gamma > 0.0))
+    throw std::invalid_argument("Newmark beta and gamma must be positive");
+  set_dt(dt);
+}
+
+void Newmark::set_dt(double dt) {
+  if (!(dt > 0.0)) throw std::invalid_argument("Newmark: dt must be positive");
+  dt_ = dt;
+  coefficients_ = NewmarkCoefficients(parameters_, dt);
+  inertia_damping_ = coefficients_.a0 * system_.mass() + coefficients_.a1 * system_.damping();
+  if (!system_.nonlinear()) factor_.factorize(SparseMatrix(system_.stiffness() + inertia_damping_));
+}
+
+// M (a0 y + a2 v + a3 a) + C (a1 y + a4 v + a5 a): the part of Fbar carried over from step t.
+Eigen::VectorXd Newmark::history_force(const NewmarkCoefficients& k) const {
+  const DynamicState& s = state_;
+  return system_.mass() * (k.a0 * s.displacement + k.a2 * s.velocity + k.a3 * s.acceleration) +
+         system_.damping() * (k.a1 * s.displacement + k.a4 * s.velocity + k.a5 * s.acceleration);
+}
+
+void Newmark::update_rates(const Eigen::VectorXd& displacement) {
+  const NewmarkCoefficients& k = coefficients_;
+  const Eigen::VectorXd acceleration = k.a0 * (displacement - state_.displacement) - k.a2 * state_.velocity -
+                                       k.a3 * state_.acceleration;
+  state_.velocity += k.a6 * state_.acceleration + k.a7 * acceleration;
+  state_.acceleration = acceleration;
+  state_.displacement = displacement;
+}
+
+StepReport Newmark::step(const Eigen::VectorXd& force) {
+  if (force.size() != system_.size())
+    throw std::invalid_argument(fmt::format("Newmark: force has {} entries, system {}", force.size(), system_.size()));
+  if (system_.nonlinear()) return step_newton(force);
+  update_rates(factor_.solve(force + history_force(coefficients_)));
+  return {};
+}
+
+StepReport Newmark::step_newton(const Eigen::VectorXd& force) {
+  // Unknown y; a(y), v(y) follow from the Newmark relations, so the residual
+  // R(y) = F + history - (a0 M + a1 C) y - f_int(y) has Jacobian -(K_t + a0 M + a1 C).
+  const Eigen::VectorXd inertia_rhs = force + history_force(coefficients_);
+  Eigen::VectorXd y = state_.displacement;
+  double correction = std::numeric_limits<double>::infinity();
+  StepReport report;
+  for (report.iterations = 0;; ++report.iterations) {
+    const InternalForce internal = system_.internal_force(y, true);
+    const Eigen::VectorXd inertia = inertia_damping_ * y;
+    const Eigen::VectorXd residual = inertia_rhs - inertia - internal.force;
+    // inertia_rhs - force - inertia = -(M a + C v) at the current iterate.
+    const double scale = std::max({force.norm(), internal.force.norm(), (inertia_rhs - force - inertia).norm()});
+    report.residual = scale > 0.0 ? residual.norm() / scale : 0.0;
+    if (newton_.converged(report.residual, correction, y.norm())) {
+      update_rates(y);
+      return report;
+    }
+    if (report.iterations == newton_.max_iterations) break;
+    factor_.factorize(SparseMatrix(internal.tangent + inertia_damping_));
+    const Eigen::VectorXd delta = factor_.solve(residual);
+    correction = delta.norm();
+    y += delta;
+  }
+  throw std::runtime_error(fmt::format("Newmark: Newton did not converge in {} iterations (relative residual {:.3e})",
+                                       newton_.max_iterations, report.residual));
+}
+
+}  // namespace mpsfem::structure

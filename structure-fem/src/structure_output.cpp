@@ -1,0 +1,54 @@
+#include "structure_output.hpp"
+
+#include "mpsfem/protocol/message.hpp"
+
+namespace mpsfem::structure {
+
+StructureOutput::StructureOutput(const std::filesystem::path& file, const BeamModel& model, const std::string& mode)
+    : file_(file) {
+  const auto m = static_cast<std::uint64_t>(model.node_count());
+  std::string names;
+  for (const BodySpec& body : model.bodies) names += (names.empty() ? "" : ",") + body.name;
+  file_.attribute("solver", std::string("fem-beam"));
+  file_.attribute("mode", mode);
+  file_.attribute("bodies", names);
+  std::vector<double> positions;
+  for (const Eigen::Vector2d& p : model.positions) positions.insert(positions.end(), {p.x(), p.y()});
+  file_.fixed("structure/nodes/position", positions, {m, 2});
+  file_.fixed("structure/nodes/body", std::vector<std::int64_t>(model.node_body.begin(), model.node_body.end()), {m});
+
+  time_ = &file_.series("structure/time", {});
+  tick_ = &file_.series("structure/tick", {}, true);
+  displacement_ = &file_.series("structure/displacement", {m, 3});
+  velocity_ = &file_.series("structure/velocity", {m, 3});
+  acceleration_ = &file_.series("structure/acceleration", {m, 3});
+  load_ = &file_.series("structure/load", {m, 3});
+  kinetic_ = &file_.series("structure/energy/kinetic", {});
+  strain_ = &file_.series("structure/energy/strain", {});
+  damping_ = &file_.series("structure/energy/damping", {});
+  external_ = &file_.series("structure/energy/external", {});
+  balance_error_ = &file_.series("structure/energy/balance_error", {});
+  iterations_ = &file_.series("structure/newton_iterations", {}, true);
+  file_.start();
+}
+
+void StructureOutput::record(std::int64_t tick, const StructureSolver& solver, const Eigen::VectorXd& load,
+                             int newton_iterations) {
+  time_->append(static_cast<double>(tick) * protocol::kSecondsPerTick);
+  tick_->append(tick);
+  // Node-major full vectors are exactly the row-major [m, 3] arrays.
+  displacement_->append(solver.displacement().data());
+  velocity_->append(solver.velocity().data());
+  acceleration_->append(solver.acceleration().data());
+  load_->append(load.data());
+  const Energies& e = solver.energy().energies();
+  kinetic_->append(e.kinetic);
+  strain_->append(e.strain);
+  damping_->append(e.damping);
+  external_->append(e.external);
+  balance_error_->append(solver.energy().balance_error());
+  iterations_->append(static_cast<std::int64_t>(newton_iterations));
+  file_.flush();
+}
+
+}  // namespace mpsfem::structure

@@ -1,0 +1,48 @@
+#include "mpsfem/structure/structure_solver.hpp"
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "mpsfem/structure/assembly.hpp"
+
+namespace mpsfem::structure {
+
+StructureSolver::StructureSolver(std::vector<BodySpec> bodies, NewmarkParameters newmark, NewtonSettings newton,
+                                 Eigen::Vector2d gravity)
+    : model_(std::move(bodies)),
+      system_(model_),
+      newmark_(newmark),
+      newton_(newton),
+      gravity_load_(gravity_load(model_, gravity)) {}
+
+Eigen::VectorXd StructureSolver::reduced_load(const Eigen::VectorXd& external) const {
+  if (external.size() != model_.dof_count())
+    throw std::invalid_argument(
+        fmt::format("structure load has {} entries, the model {} ({} nodes x 3)", external.size(), model_.dof_count(),
+                    model_.node_count()));
+  return system_.restrict(external + gravity_load_);
+}
+
+void StructureSolver::start(double dt, const Eigen::VectorXd& external) {
+  const Eigen::VectorXd force = reduced_load(external);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(system_.size());
+  DynamicState initial = initial_state(system_, zero, zero, force);
+  integrator_.emplace(system_, dt, initial, newmark_, newton_);
+  energy_.emplace(system_, initial, force);
+}
+
+StepReport StructureSolver::advance(double dt, const Eigen::VectorXd& external) {
+  if (!integrator_) throw std::logic_error("StructureSolver::advance before start");
+  if (dt != integrator_->dt()) integrator_->set_dt(dt);
+  const Eigen::VectorXd force = reduced_load(external);
+  const StepReport report = integrator_->step(force);
+  energy_->record(integrator_->state(), force);
+  return report;
+}
+
+const Newmark& StructureSolver::integrator() const {
+  if (!integrator_) throw std::logic_error("StructureSolver: state read before start");
+  return *integrator_;
+}
+
+}  // namespace mpsfem::structure
