@@ -37,7 +37,8 @@ void Hub::send(const std::string& role, Type type, const Time& time, Map data) {
     router_.send(zmq::buffer(role), zmq::send_flags::sndmore);
     router_.send(zmq::buffer(bytes), zmq::send_flags::none);
   } catch (const zmq::error_t& e) {
-    throw PeerFailure(role, std::string("unreachable (") + e.what() + ")");
+    if (e.num() == EHOSTUNREACH) throw PeerFailure(role, "disconnected (its process ended or was killed)");
+    throw PeerFailure(role, std::string("cannot be sent to (") + e.what() + ")");
   }
 }
 

@@ -67,9 +67,10 @@ def _report_failure(processes: list[Process], first: Process, scene: Scene) -> N
     for p in processes:
         last = next((line for line in reversed(p.tail) if line.strip()), "")
         say(f"  {p.role:9s} {p.describe_exit():18s} {last}")
-    say(f"last lines of {first.log}:")
-    for line in list(first.tail)[-10:]:
-        print(f"    {line}", file=sys.stderr)
+    if first.tail:
+        say(f"last lines of {first.log}:")
+        for line in list(first.tail)[-10:]:
+            print(f"    {line}", file=sys.stderr)
     say(f"outputs written so far are in {scene.output}")
 
 
@@ -94,6 +95,7 @@ def run_case(case: Path | None, output: Path | None = None) -> int:
     signal.signal(signal.SIGTERM, _interrupt)
     try:
         processes, silence_s = _start(scene, progress)
+        (scene.output / "pids.json").write_text(json.dumps({p.role: p.popen.pid for p in processes}) + "\n")
         first_failure, failed_at = None, 0.0
         while True:
             codes = [p.poll() for p in processes]

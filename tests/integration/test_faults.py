@@ -1,0 +1,118 @@
+"""Fault tests: a participant killed, stopped, hung or babbling. Each time the others
+stop within the liveness timeout with a line that says who failed and why, every
+process exits non-zero, and the recording is readable up to the last completed window."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from coupled_runs import demo_case, open_recording, start, write_case
+
+SILENCE = 1.5  # s: short, so the tests are quick
+LONG = {"end": 600.0}  # longer than any test waits: the run only ends by the fault
+
+
+def fault_case(tmp_path: Path, **fake) -> Path:
+    case = demo_case(
+        time=LONG,
+        coupling={"heartbeat": 0.1, "silence_timeout": SILENCE, "step_timeout": 2.0},
+        fluid={"fake": fake},
+    )
+    return write_case(tmp_path / "case.toml", case)
+
+
+def wait_for_windows(output: Path, count: int = 20, timeout: float = 30.0) -> dict[str, int]:
+    """Waits until the run has completed `count` windows; returns the processes' pids."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            with open_recording(output) as f:
+                if f["windows/tick"].shape[0] >= count:
+                    return json.loads((output / "pids.json").read_text())
+        except (OSError, KeyError):
+            pass
+        time.sleep(0.1)
+    raise AssertionError("the run did not get going")
+
+
+def alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as f:  # a zombie has ended
+        return f.read().split()[2] != "Z"
+
+
+def finish(launcher, within: float) -> str:
+    try:
+        output, _ = launcher.communicate(timeout=within)
+    except Exception:
+        launcher.kill()
+        raise AssertionError("the run did not stop in time")
+    return output
+
+
+def check_recording(output: Path) -> None:
+    """Every completed window's rows are all there and hold finite numbers."""
+    with open_recording(output) as f:
+        windows = f["windows/tick"].shape[0]
+        assert windows >= 2
+        assert f["structure/result/displacement"].shape[0] >= windows
+        assert f["structure/advance/force"].shape[0] >= windows - 1
+        assert f["fluid/result/pressure"].shape[0] >= (windows - 1) * 5
+        assert np.all(np.isfinite(f["structure/result/displacement"][:windows]))
+
+
+@pytest.mark.parametrize("victim,sig,verdict", [
+    ("fluid", signal.SIGKILL, "fluid failed: disconnected"),
+    ("structure", signal.SIGKILL, "structure failed: disconnected"),
+    ("fluid", signal.SIGSTOP, f"fluid failed: silent for {SILENCE:.1f} s"),
+    ("structure", signal.SIGSTOP, f"structure failed: silent for {SILENCE:.1f} s"),
+    ("coupler", signal.SIGKILL, f"coupler silent for {SILENCE:.1f} s"),
+    ("coupler", signal.SIGSTOP, f"coupler silent for {SILENCE:.1f} s"),
+])
+def test_a_killed_or_stopped_participant_stops_the_run(tmp_path, victim, sig, verdict):
+    output = tmp_path / "run"
+    launcher = start(fault_case(tmp_path), output)
+    pids = wait_for_windows(output)
+    os.kill(pids[victim], sig)
+    hit = time.monotonic()
+    report = finish(launcher, within=SILENCE + 15)
+    assert time.monotonic() - hit < SILENCE + 6, "the others took too long to notice"
+    assert launcher.returncode != 0
+    assert verdict in report, report
+    for role, pid in pids.items():
+        assert not alive(pid), f"{role} is still running"
+    logs = {p.stem: p.read_text() for p in (output / "logs").glob("*.log")}
+    survivors = [r for r in ("coupler", "fluid", "structure") if r != victim]
+    for role in survivors:  # each says why it stopped
+        assert f"{role}:" in logs[role], logs[role]
+    check_recording(output)
+
+
+def test_a_malformed_message_stops_the_run_naming_the_fault(tmp_path):
+    output = tmp_path / "run"
+    launcher = start(fault_case(tmp_path, malformed_at_step=40), output)
+    report = finish(launcher, within=30)
+    assert launcher.returncode != 0
+    assert "fluid failed: malformed message: message: not msgpack" in report, report
+    logs = {p.stem: p.read_text() for p in (output / "logs").glob("*.log")}
+    assert "aborted by the coupler" in logs["structure"]
+    check_recording(output)
+
+
+def test_a_hung_participant_is_stopped_by_the_step_timeout(tmp_path):
+    output = tmp_path / "run"
+    launcher = start(fault_case(tmp_path, hang_at_step=40), output)
+    report = finish(launcher, within=30)
+    assert launcher.returncode != 0
+    assert "fluid failed: alive but gave no answer within the step timeout of 2.0 s" in report, report
+    check_recording(output)
