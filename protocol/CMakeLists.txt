@@ -18,3 +18,6 @@ target_compile_options(fuzz_decoder PRIVATE -O1 -g -fsanitize=address,undefined 
 target_link_options(fuzz_decoder PRIVATE -fsanitize=address,undefined)
 add_test(NAME fuzz_decoder_short COMMAND fuzz_decoder 20000)
 set_tests_properties(fuzz_decoder_short PROPERTIES TIMEOUT 300)
+
+add_executable(bench_round_trip tests/bench_round_trip.cpp)
+target_link_libraries(bench_round_trip PRIVATE mpsfem_protocol)
