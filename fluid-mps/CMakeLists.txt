@@ -1,0 +1,33 @@
+# MPS fluid solver: the model library and its tests (executables, output and benchmark: not yet).
+add_library(mpsfem_fluid
+  src/particles.cpp
+  src/kernel.cpp
+  src/cell_list.cpp
+  src/number_density.cpp
+  src/free_surface.cpp
+  src/viscosity.cpp
+  src/collision.cpp
+  src/pressure_poisson.cpp
+  src/ppe_solvers.cpp
+  src/dummy_pressure.cpp
+  src/pressure_gradient.cpp
+  src/time_step.cpp
+  src/particle_generation.cpp
+  src/simulation.cpp
+  src/probes.cpp
+  src/scene.cpp)
+target_include_directories(mpsfem_fluid PUBLIC include)
+target_link_libraries(mpsfem_fluid PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX mpsfem_case PRIVATE cholmod fmt::fmt)
+
+
+# Fast unit tests of the interaction models (default suite).
+add_executable(test_fluid_operators tests/test_operators.cpp)
+target_link_libraries(test_fluid_operators PRIVATE mpsfem_fluid GTest::gtest_main)
+gtest_discover_tests(test_fluid_operators TEST_PREFIX "fluid." PROPERTIES LABELS fluid)
+
+# Hydrostatic tank: 7500 steps, about 1 min alone on one core (several under load): validation.
+# One thread: OpenMP spin-waiting on a shared 2-core machine costs more than it gains at 1k particles.
+add_executable(test_fluid_hydrostatic tests/test_hydrostatic.cpp)
+target_link_libraries(test_fluid_hydrostatic PRIVATE mpsfem_fluid GTest::gtest_main)
+gtest_discover_tests(test_fluid_hydrostatic TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 900)

@@ -1,0 +1,45 @@
+// The particle set: structure of arrays, one entry per particle.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace mpsfem::fluid {
+
+using Vec2 = Eigen::Vector2d;
+
+// Fluid particles move with the flow. Wall particles (one layer on every solid surface)
+// take part in the pressure Poisson equation; dummy particles (two layers behind the wall)
+// only complete the neighbourhoods of wall and fluid particles and get their pressure by
+// interpolation. Wall and dummy particles of a body carry its index in `body`.
+enum class Kind : std::int8_t { Fluid = 0, Wall = 1, Dummy = 2 };
+
+const char* kind_name(Kind kind);
+
+inline constexpr int kNoBody = -1;
+
+struct Particles {
+  std::vector<Vec2> position;
+  std::vector<Vec2> velocity;
+  std::vector<double> pressure;
+  std::vector<double> number_density;
+  std::vector<Kind> kind;
+  std::vector<int> body;                    // kNoBody for fluid and tank particles
+  std::vector<std::uint8_t> free_surface;   // 1: Dirichlet p = 0 this step
+  std::vector<std::int64_t> id;             // stable across reordering and removal
+
+  std::size_t size() const { return position.size(); }
+  void add(const Vec2& at, Kind kind, int body = kNoBody);
+  // Rearranges every array so that new slot k holds old particle order[k].
+  void permute(const std::vector<int>& order);
+  // Drops the particles whose flag is 0, keeping the order of the rest.
+  void keep(const std::vector<std::uint8_t>& keep_flags);
+  std::size_t count(Kind which) const;
+
+ private:
+  std::int64_t next_id_ = 0;
+};
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,20 @@
+// Pressure-gradient correction (paper eq. 3, with p_j + p_i as written) and the position
+// update of the fluid particles.
+#pragma once
+
+#include "mpsfem/fluid/cell_list.hpp"
+
+namespace mpsfem::fluid {
+
+struct PressureGradientModel {
+  double re;
+  double n0;
+  double density;
+};
+
+// For fluid particles: v = v* - dt/rho <grad p>, r += dt v. Negative pressures count as
+// 0 here: with the p_j + p_i form they would pull particles together and let them clump.
+void correct_velocity_and_move(Particles& particles, const NeighbourList& neighbours, const PressureGradientModel& model,
+                               const std::vector<Vec2>& velocity_star, double dt);
+
+}  // namespace mpsfem::fluid

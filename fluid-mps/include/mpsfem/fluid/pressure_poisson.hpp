@@ -1,0 +1,42 @@
+// Assembly of the pressure Poisson equation, paper eq. 8, with the mixed source of
+// Tanaka & Masunaga / Lee et al.:
+//   <lap p>_i = (1 - gamma) rho/dt div V*_i - gamma rho/dt^2 (n_i - n0)/n0.
+// Unknowns are the fluid and wall particles that are not on the free surface. The
+// equation is negated so the matrix is symmetric positive definite: surface neighbours
+// (p = 0) only add to the diagonal, and a small compressibility term rho/dt^2 * kappa on
+// the diagonal keeps a blob without any surface particle solvable.
+#pragma once
+
+#include "mpsfem/fluid/cell_list.hpp"
+
+#include <Eigen/SparseCore>
+
+namespace mpsfem::fluid {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+struct PoissonModel {
+  double re_laplacian;
+  double n0_laplacian;
+  double lambda;
+  double re_divergence;
+  double n0_divergence;
+  double n0_number_density;
+  double density;          // rho, kg/m^3
+  double gamma;            // weight of the number-density source
+  double compressibility;  // kappa, 1/Pa
+};
+
+struct PoissonSystem {
+  SparseMatrix matrix;               // symmetric positive definite, both triangles stored
+  Eigen::VectorXd rhs;
+  std::vector<int> particle_of_unknown;
+  std::vector<int> unknown_of_particle;  // -1 for Dirichlet (surface) and dummy particles
+};
+
+// Needs number_density and free_surface of this step; velocity_star from the explicit stage.
+void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
+                               const std::vector<Vec2>& velocity_star, const PoissonModel& model, double dt,
+                               PoissonSystem& system);
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,90 @@
+// One MPS time step (paper section 2.1) over a particle set:
+//   neighbours -> number density and free surface -> V* (viscosity, gravity, collisions)
+//   -> pressure Poisson equation -> dummy pressures -> pressure-gradient correction and move.
+#pragma once
+
+#include "mpsfem/fluid/cell_list.hpp"
+#include "mpsfem/fluid/collision.hpp"
+#include "mpsfem/fluid/free_surface.hpp"
+#include "mpsfem/fluid/kernel.hpp"
+#include "mpsfem/fluid/ppe_solvers.hpp"
+#include "mpsfem/fluid/pressure_poisson.hpp"
+#include "mpsfem/fluid/time_step.hpp"
+
+#include <memory>
+#include <string>
+
+namespace mpsfem::fluid {
+
+struct FluidSettings {
+  double spacing = 0.01;              // l0, m
+  double density = 1000.0;            // kg/m^3
+  double kinematic_viscosity = 1e-6;  // m^2/s
+  Vec2 gravity{0.0, -9.81};
+  // Radii in spacings, per model.
+  double radius_number_density = 2.1, radius_gradient = 2.1, radius_divergence = 2.1, radius_laplacian = 4.0;
+  double gamma = 0.01;
+  double compressibility = 1e-9;  // 1/Pa
+  FreeSurfaceThresholds free_surface;
+  double collision_distance = 0.5;  // in spacings; 0: no collision model
+  double collision_restitution = 0.2;
+  std::string ppe_solver = "cg-ic";
+  double ppe_tolerance = 1e-8;
+  int ppe_max_iterations = 2000;
+  int reorder_every = 20;  // steps between reorderings of the particles by cell
+  TimeStepControl time{2e-4, false, 0.2, 10.0, 1e-7, 1e-3};
+  // Fluid particles that leave this box are removed (the particle count only ever drops).
+  Vec2 domain_lower{-1e30, -1e30};
+  Vec2 domain_upper{1e30, 1e30};
+
+  Radii radii() const {
+    return Radii::in_spacings(spacing, radius_number_density, radius_gradient, radius_divergence, radius_laplacian);
+  }
+};
+
+struct StepReport {
+  double dt = 0.0;
+  SolveReport ppe;
+  int unknowns = 0;
+  std::size_t removed = 0;
+  // Wall-clock milliseconds per phase.
+  double ms_neighbours = 0.0, ms_assembly = 0.0, ms_solve = 0.0, ms_rest = 0.0;
+};
+
+class Simulation {
+ public:
+  Simulation(const FluidSettings& settings, Particles particles);
+
+  // Advances by dt (choose it with next_time_step()). Wall and dummy particles of bodies
+  // move with the velocity they hold. Throws SimulationError with a diagnosis.
+  StepReport step(double dt);
+  double next_time_step() const { return choose_time_step(settings_.time, particles_, settings_.spacing); }
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const FluidSettings& settings() const { return settings_; }
+  const Radii& radii() const { return radii_; }
+  const LatticeConstants& lattice() const { return lattice_; }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  std::size_t neighbour_bytes() const { return neighbours_.bytes(); }
+
+ private:
+  void find_neighbours();
+  void remove_escaped(StepReport& report);
+
+  FluidSettings settings_;
+  Radii radii_;
+  LatticeConstants lattice_;
+  Particles particles_;
+  std::unique_ptr<PressureSolver> solver_;
+  CellList cells_;
+  NeighbourList neighbours_;
+  PoissonSystem poisson_;
+  std::vector<Vec2> velocity_star_;
+  Eigen::VectorXd pressure_unknowns_;
+  double time_ = 0.0;
+  long steps_ = 0;
+};
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,31 @@
+#include "mpsfem/fluid/free_surface.hpp"
+
+#include "mpsfem/fluid/kernel.hpp"
+
+namespace mpsfem::fluid {
+
+void detect_free_surface(Particles& particles, const NeighbourList& neighbours, const FreeSurfaceModel& model) {
+  const int n = static_cast<int>(particles.size());
+  const double asymmetry_limit = model.thresholds.asymmetry * model.asymmetry0;
+  const double scale = kDimensions / model.n0;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (particles.kind[i] == Kind::Dummy) {
+      particles.free_surface[i] = 0;
+      continue;
+    }
+    const double ratio = particles.number_density[i] / model.n0;
+    bool surface = ratio < model.thresholds.density_alone;
+    if (!surface && ratio < model.thresholds.density) {
+      Vec2 f = Vec2::Zero();
+      const Vec2& ri = particles.position[i];
+      neighbours.for_each(i, model.re, [&](int j, double r) {
+        if (r > 0.0) f += (ri - particles.position[j]) * (kernel_weight(r, model.re) / r);
+      });
+      surface = scale * f.norm() > asymmetry_limit;
+    }
+    particles.free_surface[i] = surface;
+  }
+}
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,91 @@
+#include "mpsfem/fluid/pressure_poisson.hpp"
+
+#include "mpsfem/fluid/kernel.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace mpsfem::fluid {
+
+namespace {
+
+bool is_unknown(const Particles& p, int i) { return p.kind[i] != Kind::Dummy && !p.free_surface[i]; }
+
+}  // namespace
+
+void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
+                               const std::vector<Vec2>& velocity_star, const PoissonModel& model, double dt,
+                               PoissonSystem& system) {
+  const int n = static_cast<int>(particles.size());
+  system.unknown_of_particle.assign(particles.size(), -1);
+  system.particle_of_unknown.clear();
+  for (int i = 0; i < n; ++i)
+    if (is_unknown(particles, i)) {
+      system.unknown_of_particle[i] = static_cast<int>(system.particle_of_unknown.size());
+      system.particle_of_unknown.push_back(i);
+    }
+  const int unknowns = static_cast<int>(system.particle_of_unknown.size());
+  const std::vector<int>& unknown_of = system.unknown_of_particle;
+
+  // Row sizes first, so each thread then fills its rows of the CSR arrays in place.
+  std::vector<int> row_start(unknowns + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (int row = 0; row < unknowns; ++row) {
+    int count = 1;  // the diagonal
+    neighbours.for_each(system.particle_of_unknown[row], model.re_laplacian,
+                        [&](int j, double) { count += unknown_of[j] >= 0; });
+    row_start[row + 1] = count;
+  }
+  for (int row = 0; row < unknowns; ++row) row_start[row + 1] += row_start[row];
+
+  SparseMatrix& a = system.matrix;
+  a.resize(unknowns, unknowns);
+  a.resizeNonZeros(row_start[unknowns]);
+  std::copy(row_start.begin(), row_start.end(), a.outerIndexPtr());
+  system.rhs.resize(unknowns);
+
+  const double laplacian_scale = 2.0 * kDimensions / (model.n0_laplacian * model.lambda);
+  const double divergence_scale = kDimensions / model.n0_divergence;
+  const double diagonal_shift = model.compressibility * model.density / (dt * dt);
+  const double velocity_source = (1.0 - model.gamma) * model.density / dt;
+  const double density_source = model.gamma * model.density / (dt * dt);
+
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, double>> entries;
+#pragma omp for schedule(static)
+    for (int row = 0; row < unknowns; ++row) {
+      const int i = system.particle_of_unknown[row];
+      entries.clear();
+      double diagonal = diagonal_shift;
+      neighbours.for_each(i, model.re_laplacian, [&](int j, double r) {
+        if (particles.kind[j] == Kind::Dummy) return;  // dummies are never part of the Poisson stencil
+        const double w = laplacian_scale * kernel_weight(r, model.re_laplacian);
+        diagonal += w;
+        if (unknown_of[j] >= 0) entries.emplace_back(unknown_of[j], -w);
+      });
+      entries.emplace_back(row, diagonal);
+      std::sort(entries.begin(), entries.end());  // Eigen needs sorted inner indices
+      int k = row_start[row];
+      for (const auto& [column, value] : entries) {
+        a.innerIndexPtr()[k] = column;
+        a.valuePtr()[k] = value;
+        ++k;
+      }
+
+      double divergence = 0.0;
+      const Vec2& ri = particles.position[i];
+      neighbours.for_each(i, model.re_divergence, [&](int j, double r) {
+        if (r > 0.0)
+          divergence += (velocity_star[j] - velocity_star[i]).dot(particles.position[j] - ri) / (r * r) *
+                        kernel_weight(r, model.re_divergence);
+      });
+      divergence *= divergence_scale;
+      const double compression = (particles.number_density[i] - model.n0_number_density) / model.n0_number_density;
+      // Negated eq. 8 (the matrix holds -<lap>).
+      system.rhs[row] = -velocity_source * divergence + density_source * compression;
+    }
+  }
+}
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,113 @@
+#include "mpsfem/fluid/simulation.hpp"
+
+#include "mpsfem/fluid/dummy_pressure.hpp"
+#include "mpsfem/fluid/number_density.hpp"
+#include "mpsfem/fluid/pressure_gradient.hpp"
+#include "mpsfem/fluid/viscosity.hpp"
+
+#include <chrono>
+
+namespace mpsfem::fluid {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap_ms() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+Simulation::Simulation(const FluidSettings& settings, Particles particles)
+    : settings_(settings),
+      radii_(settings.radii()),
+      lattice_(lattice_constants(settings.spacing, radii_)),
+      particles_(std::move(particles)),
+      solver_(make_pressure_solver(settings.ppe_solver, settings.ppe_tolerance, settings.ppe_max_iterations)) {}
+
+void Simulation::find_neighbours() {
+  const auto& positions = particles_.position;
+  cells_.build(positions, radii_.largest());
+  if (settings_.reorder_every > 0 && steps_ % settings_.reorder_every == 0) {
+    // Neighbours in memory stay neighbours in space: fewer cache misses in every loop.
+    particles_.permute(cells_.order());
+    cells_.build(positions, radii_.largest());
+  }
+  neighbours_.build(positions, cells_, radii_.largest_short(), radii_.largest());
+}
+
+StepReport Simulation::step(double dt) {
+  StepReport report;
+  report.dt = dt;
+  Stopwatch watch;
+  find_neighbours();
+  report.ms_neighbours = watch.lap_ms();
+
+  compute_number_density(particles_, neighbours_, radii_.number_density);
+  detect_free_surface(particles_, neighbours_,
+                      {radii_.number_density, lattice_.n0_number_density, lattice_.surface_asymmetry,
+                       settings_.free_surface});
+  intermediate_velocity(particles_, neighbours_,
+                        {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, settings_.kinematic_viscosity,
+                         settings_.gravity},
+                        dt, velocity_star_);
+  apply_collisions(particles_, neighbours_,
+                   {settings_.collision_distance * settings_.spacing, settings_.collision_restitution}, velocity_star_);
+  report.ms_rest += watch.lap_ms();
+
+  assemble_pressure_poisson(particles_, neighbours_, velocity_star_,
+                            {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, radii_.divergence,
+                             lattice_.n0_divergence, lattice_.n0_number_density, settings_.density, settings_.gamma,
+                             settings_.compressibility},
+                            dt, poisson_);
+  const auto& unknowns = poisson_.particle_of_unknown;
+  report.unknowns = static_cast<int>(unknowns.size());
+  pressure_unknowns_.resize(report.unknowns);
+  for (int k = 0; k < report.unknowns; ++k) pressure_unknowns_[k] = particles_.pressure[unknowns[k]];  // warm start
+  report.ms_assembly = watch.lap_ms();
+
+  report.ppe = solver_->solve(poisson_.matrix, poisson_.rhs, pressure_unknowns_);
+  report.ms_solve = watch.lap_ms();
+  check_pressure_residual(settings_.time, report.ppe.residual, report.ppe.iterations, solver_->name(), steps_, time_);
+
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (poisson_.unknown_of_particle[i] < 0) particles_.pressure[i] = 0.0;
+  for (int k = 0; k < report.unknowns; ++k) particles_.pressure[unknowns[k]] = pressure_unknowns_[k];
+  interpolate_dummy_pressure(particles_, neighbours_, {radii_.number_density, settings_.density, settings_.gravity});
+  correct_velocity_and_move(particles_, neighbours_, {radii_.gradient, lattice_.n0_gradient, settings_.density},
+                            velocity_star_, dt);
+  // Body particles move with their prescribed velocity (zero for fixed walls).
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (particles_.kind[i] != Kind::Fluid) particles_.position[i] += dt * particles_.velocity[i];
+
+  time_ += dt;
+  ++steps_;
+  remove_escaped(report);
+  check_particles(settings_.time, particles_, settings_.spacing, dt, steps_, time_);
+  report.ms_rest += watch.lap_ms();
+  return report;
+}
+
+void Simulation::remove_escaped(StepReport& report) {
+  std::vector<std::uint8_t> keep(particles_.size(), 1);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const Vec2& p = particles_.position[i];
+    const bool inside = (p.array() >= settings_.domain_lower.array()).all() &&
+                        (p.array() <= settings_.domain_upper.array()).all();
+    if (particles_.kind[i] == Kind::Fluid && !inside) {
+      keep[i] = 0;
+      ++report.removed;
+    }
+  }
+  if (report.removed > 0) particles_.keep(keep);
+}
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,121 @@
+// Water at rest in a tank: pressure against rho g depth, particles stay in, surface stays put,
+// volume (particle count, number density) is conserved.
+#include "mpsfem/fluid/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace mpsfem::fluid {
+namespace {
+
+constexpr double kSpacing = 0.01, kWidth = 0.2, kDepth = 0.2, kGravity = 9.81, kRho = 1000.0;
+
+const char* kCase = R"(
+[fluid]
+solver = "mps"
+spacing = 0.01
+[tank]
+width = 0.2
+height = 0.3
+[[water.blocks]]
+x = [0.0, 0.2]
+y = [0.0, 0.2]
+[time]
+end = 1.5
+dt = 2e-4
+)";
+
+struct Settled {
+  std::map<int, double> mean_pressure;  // by lattice row of the initial layout, averaged over the last 0.3 s
+  double top_min = 1e9, top_max = -1e9;
+  std::size_t fluid_start = 0, fluid_end = 0;
+  double density_drift = 0.0;            // largest |mean n / n0 - 1| of interior fluid particles
+  Vec2 lowest{1e9, 1e9}, highest{-1e9, -1e9};
+};
+
+const Settled& settled() {
+  static const Settled result = [] {
+    Settled s;
+    auto file = cases::CaseFile::parse(kCase, "hydrostatic.toml");
+    const Scene scene = read_scene(file);
+    Simulation sim(scene.fluid, build_particles(scene));
+    s.fluid_start = sim.particles().count(Kind::Fluid);
+    std::map<int, std::pair<double, int>> sums;
+    while (sim.time() < scene.end_time - 1e-12) {
+      sim.step(sim.next_time_step());
+      const Particles& p = sim.particles();
+      double top = -1e9, n_sum = 0.0;
+      int n_count = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.kind[i] != Kind::Fluid) continue;
+        top = std::max(top, p.position[i].y());
+        s.lowest = s.lowest.cwiseMin(p.position[i]);
+        s.highest = s.highest.cwiseMax(p.position[i]);
+        if (!p.free_surface[i]) {
+          n_sum += p.number_density[i];
+          ++n_count;
+        }
+        if (sim.time() > scene.end_time - 0.3) {
+          auto& [sum, count] = sums[static_cast<int>(std::floor(p.position[i].y() / kSpacing))];
+          sum += p.pressure[i];
+          ++count;
+        }
+      }
+      if (sim.time() > 0.5) {  // after the first settling
+        s.top_min = std::min(s.top_min, top + 0.5 * kSpacing);
+        s.top_max = std::max(s.top_max, top + 0.5 * kSpacing);
+      }
+      s.density_drift = std::max(s.density_drift, std::abs(n_sum / n_count / sim.lattice().n0_number_density - 1.0));
+    }
+    for (auto& [row, sum_count] : sums) s.mean_pressure[row] = sum_count.first / sum_count.second;
+    s.fluid_end = sim.particles().count(Kind::Fluid);
+    return s;
+  }();
+  return result;
+}
+
+// p = 0 is imposed on the top row's centres (y = depth - l0/2), so that is where rho g h starts.
+TEST(Hydrostatic, PressureMatchesRhoGDepthWithin3Percent) {
+  const Settled& s = settled();
+  const int rows = static_cast<int>(std::lround(kDepth / kSpacing));
+  const double surface = kDepth - 0.5 * kSpacing;
+  double worst = 0.0;
+  for (int row = 0; row < rows - 2; ++row) {
+    ASSERT_TRUE(s.mean_pressure.count(row)) << "row " << row;
+    const double y = (row + 0.5) * kSpacing;
+    const double exact = kRho * kGravity * (surface - y);
+    const double error = std::abs(s.mean_pressure.at(row) / exact - 1.0);
+    worst = std::max(worst, error);
+    EXPECT_LT(error, 0.03) << "row " << row << " at y = " << y << ": " << s.mean_pressure.at(row) << " Pa vs " << exact;
+  }
+  RecordProperty("worst_relative_error", std::to_string(worst));
+  std::printf("hydrostatic: worst relative pressure error below the top two rows %.4f (tolerance 0.03)\n", worst);
+}
+
+TEST(Hydrostatic, NoParticleLeavesTheTank) {
+  const Settled& s = settled();
+  EXPECT_EQ(s.fluid_end, s.fluid_start);
+  EXPECT_GT(s.lowest.x(), 0.0);
+  EXPECT_GT(s.lowest.y(), 0.0);
+  EXPECT_LT(s.highest.x(), kWidth);
+}
+
+TEST(Hydrostatic, FreeSurfaceStaysWithinOneSpacing) {
+  const Settled& s = settled();
+  std::printf("hydrostatic: water top between %.5f and %.5f m (initial %.5f)\n", s.top_min, s.top_max, kDepth);
+  EXPECT_LT(std::abs(s.top_min - kDepth), kSpacing);
+  EXPECT_LT(std::abs(s.top_max - kDepth), kSpacing);
+}
+
+TEST(Hydrostatic, VolumeConservedWithin1Percent) {
+  const Settled& s = settled();
+  std::printf("hydrostatic: largest drift of mean interior number density %.5f (tolerance 0.01)\n", s.density_drift);
+  EXPECT_EQ(s.fluid_end, s.fluid_start);
+  EXPECT_LT(s.density_drift, 0.01);
+}
+
+}  // namespace
+}  // namespace mpsfem::fluid
