@@ -50,11 +50,12 @@ LinearMatrices assemble_linear(const BeamModel& model) {
   return {from_triplets(n, k), from_triplets(n, m), from_triplets(n, c)};
 }
 
-InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y, bool with_tangent) {
+InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y,
+                                      const ElementTangentSink& element_tangent) {
   InternalForce out;
   out.force = Eigen::VectorXd::Zero(model.dof_count());
-  Triplets tangent;
-  for (const BeamElement& e : model.elements) {
+  for (std::size_t index = 0; index < model.elements.size(); ++index) {
+    const BeamElement& e = model.elements[index];
     const auto dofs = element_dofs(e);
     const Vector6 d = gather(y, dofs);
     Vector6 fe;
@@ -70,8 +71,17 @@ InternalForce assemble_internal_force(const BeamModel& model, const Eigen::Vecto
       out.strain_energy += 0.5 * d.dot(fe);
     }
     for (int i = 0; i < 6; ++i) out.force[dofs[i]] += fe[i];
-    if (with_tangent) scatter(tangent, dofs, ke);
+    if (element_tangent) element_tangent(index, ke);
   }
+  return out;
+}
+
+InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y, bool with_tangent) {
+  Triplets tangent;
+  ElementTangentSink sink;
+  if (with_tangent)
+    sink = [&](std::size_t index, const Matrix6& ke) { scatter(tangent, element_dofs(model.elements[index]), ke); };
+  InternalForce out = assemble_internal_force(model, y, sink);
   if (with_tangent) out.tangent = from_triplets(model.dof_count(), tangent);
   return out;
 }

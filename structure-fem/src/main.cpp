@@ -2,7 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -18,6 +20,31 @@ namespace fs = std::filesystem;
 
 std::int64_t ticks_of(double seconds) { return std::llround(seconds / mpsfem::protocol::kSecondsPerTick); }
 
+double seconds_of(std::int64_t ticks) { return static_cast<double>(ticks) * mpsfem::protocol::kSecondsPerTick; }
+
+// Standalone progress for the launcher: `@progress time=<s> end=<s> steps=<n>` on stdout,
+// flushed, at most twice a second, and once more at the end.
+class ProgressLine {
+ public:
+  explicit ProgressLine(double end_s) : end_s_(end_s), last_(Clock::now()) {}
+  void step(std::int64_t tick, std::int64_t steps) {
+    const Clock::time_point now = Clock::now();
+    if (now - last_ < std::chrono::milliseconds(500)) return;
+    last_ = now;
+    print(tick, steps);
+  }
+  void done(std::int64_t tick, std::int64_t steps) { print(tick, steps); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void print(std::int64_t tick, std::int64_t steps) const {
+    std::fputs(fmt::format("@progress time={:.9g} end={:.9g} steps={}\n", seconds_of(tick), end_s_, steps).c_str(), stdout);
+    std::fflush(stdout);
+  }
+  double end_s_;
+  Clock::time_point last_;
+};
+
 // Standalone under the case's analytic load ([structure.load]; none: self weight only).
 void run_analytic(const StructureCase& setup, const fs::path& output_file) {
   StructureSolver solver(setup.bodies, setup.newmark, setup.newton, setup.gravity);
@@ -29,11 +56,16 @@ void run_analytic(const StructureCase& setup, const fs::path& output_file) {
   solver.start(dt_s, load_at(0.0));
   StructureOutput output(output_file, solver.model(), "standalone");
   output.record(0, solver, load_at(0.0), 0);
+  ProgressLine progress(seconds_of(end));
+  std::int64_t steps = 0, reached = 0;
   for (std::int64_t tick = dt; tick <= end; tick += dt) {
-    const Eigen::VectorXd load = load_at(static_cast<double>(tick) * mpsfem::protocol::kSecondsPerTick);
+    const Eigen::VectorXd load = load_at(seconds_of(tick));
     const StepReport report = solver.advance(dt_s, load);
     output.record(tick, solver, load, report.iterations);
+    reached = tick;
+    progress.step(reached, ++steps);
   }
+  progress.done(reached, steps);
 }
 
 // Standalone replay of a coupled run's recorded nodal loads, steps as recorded.
@@ -45,13 +77,15 @@ void run_recorded(const StructureCase& setup, const fs::path& loads_file, const 
   solver.start(static_cast<double>(loads.ticks.front()) * mpsfem::protocol::kSecondsPerTick, no_load);
   StructureOutput output(output_file, solver.model(), "replay");
   output.record(0, solver, no_load, 0);
-  std::int64_t previous = 0;
+  ProgressLine progress(seconds_of(loads.ticks.back()));
+  std::int64_t previous = 0, steps = 0;
   for (std::size_t w = 0; w < loads.ticks.size(); ++w) {
-    const double dt = static_cast<double>(loads.ticks[w] - previous) * mpsfem::protocol::kSecondsPerTick;
-    const StepReport report = solver.advance(dt, loads.forces[w]);
+    const StepReport report = solver.advance(seconds_of(loads.ticks[w] - previous), loads.forces[w]);
     output.record(loads.ticks[w], solver, loads.forces[w], report.iterations);
     previous = loads.ticks[w];
+    progress.step(previous, ++steps);
   }
+  progress.done(previous, steps);
 }
 
 }  // namespace

@@ -7,6 +7,25 @@
 
 namespace mpsfem::structure {
 
+namespace {
+
+bool same_pattern(const SparseMatrix& a, const SparseMatrix& b) {
+  return a.isCompressed() && b.isCompressed() && a.rows() == b.rows() && a.cols() == b.cols() &&
+         a.nonZeros() == b.nonZeros() &&
+         std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+}
+
+// K_t + (a0 M + a1 C): the assembled matrices of a beam model share one pattern, and then
+// this is a sum of value arrays (the same sums as the general sparse sum).
+SparseMatrix effective_tangent(SparseMatrix tangent, const SparseMatrix& inertia_damping) {
+  if (!same_pattern(tangent, inertia_damping)) return SparseMatrix(tangent + inertia_damping);
+  tangent.coeffs() += inertia_damping.coeffs();
+  return tangent;
+}
+
+}  // namespace
+
 NewmarkCoefficients::NewmarkCoefficients(const NewmarkParameters& p, double dt)
     : a0(1.0 / (p.beta * dt * dt)),
       a1(p.gamma / (p.beta * dt)),
@@ -87,7 +106,7 @@ StepReport Newmark::step_newton(const Eigen::VectorXd& force) {
       return report;
     }
     if (report.iterations == newton_.max_iterations) break;
-    factor_.factorize(SparseMatrix(internal.tangent + inertia_damping_));
+    factor_.factorize(effective_tangent(internal.tangent, inertia_damping_));
     const Eigen::VectorXd delta = factor_.solve(residual);
     correction = delta.norm();
     y += delta;

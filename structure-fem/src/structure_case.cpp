@@ -1,6 +1,7 @@
 #include "mpsfem/structure/structure_case.hpp"
 
 #include <algorithm>
+#include <initializer_list>
 #include <map>
 #include <string>
 
@@ -27,7 +28,16 @@ Eigen::Vector2d point(Section& section, const std::string& key) {
   return {xy[0], xy[1]};
 }
 
+// A missing required key is most often a misspelt one: report any key outside `known`
+// first (the error lists every key the section reads), before reading the values.
+void unknown_keys_first(const Section& section, std::initializer_list<const char*> known) {
+  Section probe = section;
+  for (const char* key : known) probe.skip(key);
+  probe.finish();
+}
+
 Material read_material(Section& section) {
+  unknown_keys_first(section, {"E", "nu", "density"});
   Material m;
   m.E = section.number("E", Bounds::positive());
   m.nu = section.number("nu", {0.0, 0.5, true, false});
@@ -55,6 +65,8 @@ RayleighCoefficients read_damping(Section& beam) {
 }
 
 void read_beam(Section& beam, BodySpec& body) {
+  unknown_keys_first(beam, {"elements", "start", "end", "nonlinear", "plane", "alpha1", "alpha2", "damping_ratios",
+                            "damping_frequencies"});
   body.elements = static_cast<int>(beam.integer("elements", Bounds::at_least(1)));
   body.start_support = kSupports.at(beam.text("start", keys_of(kSupports)));
   body.end_support = kSupports.at(beam.text("end", keys_of(kSupports)));
@@ -95,6 +107,7 @@ int body_index(Section& load, const std::vector<BodySpec>& bodies) {
 }
 
 AnalyticLoad read_load(Section& section, const std::vector<BodySpec>& bodies) {
+  unknown_keys_first(section, {"type", "body", "q", "node", "force", "moment", "time", "ramp_time", "frequency"});
   AnalyticLoad load;
   load.body = body_index(section, bodies);
   if (section.text("type", {"uniform", "point"}) == "uniform") {

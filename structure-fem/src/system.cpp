@@ -1,5 +1,8 @@
 #include "mpsfem/structure/system.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace mpsfem::structure {
 
 namespace {
@@ -26,15 +29,56 @@ BeamSystem::BeamSystem(const BeamModel& model) : model_(model), basis_(constrain
   mass_ = reduced(basis_, full.mass);
   damping_ = reduced(basis_, full.damping);
   stiffness_ = reduced(basis_, full.stiffness);
+  if (!model_.nonlinear()) return;
+
+  // Each full dof is blocked or the multiple weight * (one free column) of the basis.
+  const SparseMatrix& T = basis_;
+  std::vector<int> column(model_.dof_count(), -1);
+  std::vector<double> weight(model_.dof_count(), 0.0);
+  for (int c = 0; c < T.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(T, c); it; ++it) {
+      if (column[it.row()] >= 0) throw std::logic_error("BeamSystem: a dof in two basis columns");
+      column[it.row()] = c;
+      weight[it.row()] = it.value();
+    }
+  const auto slot_of = [&](int row, int col) {
+    const int* begin = stiffness_.innerIndexPtr() + stiffness_.outerIndexPtr()[col];
+    const int* end = stiffness_.innerIndexPtr() + stiffness_.outerIndexPtr()[col + 1];
+    const int* at = std::lower_bound(begin, end, row);
+    if (at == end || *at != row) throw std::logic_error("BeamSystem: element entry outside the stiffness pattern");
+    return static_cast<int>(at - stiffness_.innerIndexPtr());
+  };
+  tangent_slot_.assign(36 * model_.elements.size(), -1);
+  tangent_weight_.assign(36 * model_.elements.size(), 0.0);
+  for (std::size_t e = 0; e < model_.elements.size(); ++e)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 6; ++i) {
+        const int di = kDofsPerNode * model_.elements[e].nodes[i / kDofsPerNode] + i % kDofsPerNode;
+        const int dj = kDofsPerNode * model_.elements[e].nodes[j / kDofsPerNode] + j % kDofsPerNode;
+        if (column[di] < 0 || column[dj] < 0) continue;
+        tangent_slot_[36 * e + 6 * j + i] = slot_of(column[di], column[dj]);
+        tangent_weight_[36 * e + 6 * j + i] = weight[di] * weight[dj];
+      }
 }
 
 InternalForce BeamSystem::internal_force(const Eigen::VectorXd& y, bool with_tangent) const {
   if (!nonlinear()) return StructuralSystem::internal_force(y, with_tangent);
-  InternalForce full = assemble_internal_force(model_, expand(y), with_tangent);
   InternalForce out;
+  ElementTangentSink sink;
+  if (with_tangent) {
+    out.tangent = stiffness_;
+    out.tangent.coeffs().setZero();
+    double* values = out.tangent.valuePtr();
+    sink = [&](std::size_t e, const Matrix6& ke) {
+      const int* slot = tangent_slot_.data() + 36 * e;
+      const double* weight = tangent_weight_.data() + 36 * e;
+      for (int k = 0; k < 36; ++k)
+        if (slot[k] >= 0) values[slot[k]] += weight[k] * ke.data()[k];
+    };
+  }
+  const InternalForce full = assemble_internal_force(model_, expand(y), sink);
   out.force = restrict(full.force);
   out.strain_energy = full.strain_energy;
-  if (with_tangent) out.tangent = reduced(basis_, full.tangent);
   return out;
 }
 

@@ -90,6 +90,16 @@ TEST(StructureCase, MisspeltBeamKeyNamesFileAndKey) {
   EXPECT_NE(message.find("plate.toml: bodies[1].beam.elments: unknown key"), std::string::npos) << message;
 }
 
+// A misspelt required key: the error names the misspelling, not the key that is then missing.
+TEST(StructureCase, MisspeltRequiredKeyIsReportedAsUnknown) {
+  std::string message = error_of(replaced(kPlateCase, "elements = ", "elments = "));
+  EXPECT_NE(message.find("plate.toml: bodies[1].beam.elments: unknown key (this section reads: "), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("elements"), std::string::npos) << message;
+  message = error_of(replaced(kPlateCase, "density = ", "densty = "));
+  EXPECT_NE(message.find("plate.toml: bodies[1].material.densty: unknown key"), std::string::npos) << message;
+}
+
 TEST(StructureCase, BadSupportNamesTheChoices) {
   const std::string message = error_of(replaced(kPlateCase, "end = \"clamped\"", "end = \"hinged\""));
   EXPECT_NE(message.find("plate.toml: bodies[1].beam.end: = \"hinged\": expected one of"), std::string::npos) << message;

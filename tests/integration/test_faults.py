@@ -98,21 +98,16 @@ def test_a_killed_or_stopped_participant_stops_the_run(tmp_path, victim, sig, ve
     check_recording(output)
 
 
-def test_a_malformed_message_stops_the_run_naming_the_fault(tmp_path):
+@pytest.mark.parametrize("fault,verdict", [
+    ({"malformed_at_step": 40}, "fluid failed: malformed message: message: not msgpack"),
+    ({"hang_at_step": 40}, "fluid failed: alive but gave no answer within the step timeout of 2.0 s"),
+], ids=["malformed", "hung"])
+def test_a_malformed_or_hung_participant_stops_the_run(tmp_path, fault, verdict):
     output = tmp_path / "run"
-    launcher = start(fault_case(tmp_path, malformed_at_step=40), output)
+    launcher = start(fault_case(tmp_path, **fault), output)
     report = finish(launcher, within=30)
     assert launcher.returncode != 0
-    assert "fluid failed: malformed message: message: not msgpack" in report, report
+    assert verdict in report, report
     logs = {p.stem: p.read_text() for p in (output / "logs").glob("*.log")}
     assert "aborted by the coupler" in logs["structure"]
-    check_recording(output)
-
-
-def test_a_hung_participant_is_stopped_by_the_step_timeout(tmp_path):
-    output = tmp_path / "run"
-    launcher = start(fault_case(tmp_path, hang_at_step=40), output)
-    report = finish(launcher, within=30)
-    assert launcher.returncode != 0
-    assert "fluid failed: alive but gave no answer within the step timeout of 2.0 s" in report, report
     check_recording(output)

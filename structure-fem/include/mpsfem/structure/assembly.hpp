@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <cstddef>
+#include <functional>
 
 #include "mpsfem/structure/beam_model.hpp"
 
@@ -27,6 +29,11 @@ struct InternalForce {
   double strain_energy = 0.0;
 };
 InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y, bool with_tangent);
+// The same force and strain energy; each element's 6 x 6 tangent (global frame) goes to
+// `element_tangent(element index, tangent)` instead of into `tangent`.
+using ElementTangentSink = std::function<void(std::size_t, const Matrix6&)>;
+InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y,
+                                      const ElementTangentSink& element_tangent);
 
 // Columns span the admissible displacements: one unit column per free dof; a roller's
 // u, v share one column, the unit tangent (-n_y, n_x) of its blocked normal n.

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <vector>
 
 #include "mpsfem/structure/assembly.hpp"
 
@@ -54,6 +55,11 @@ class BeamSystem : public StructuralSystem {
   const BeamModel& model_;
   SparseMatrix basis_;
   SparseMatrix mass_, damping_, stiffness_;
+  // The reduced tangent T^T K_t T is assembled straight into the pattern of the reduced
+  // stiffness (every element contributes a full 6 x 6 block to both): entry (i, j) of
+  // element e adds weight * K_e(i, j) to value slot [36 e + 6 j + i] (-1: a blocked dof).
+  std::vector<int> tangent_slot_;
+  std::vector<double> tangent_weight_;
 };
 
 }  // namespace mpsfem::structure
