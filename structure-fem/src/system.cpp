@@ -69,7 +69,7 @@ InternalForce BeamSystem::internal_force(const Eigen::VectorXd& y, bool with_tan
     out.tangent = stiffness_;
     out.tangent.coeffs().setZero();
     double* values = out.tangent.valuePtr();
-    sink = [&](std::size_t e, const Matrix6& ke) {
+    sink = [this, values](std::size_t e, const Matrix6& ke) {
       const int* slot = tangent_slot_.data() + 36 * e;
       const double* weight = tangent_weight_.data() + 36 * e;
       for (int k = 0; k < 36; ++k)
