@@ -104,8 +104,11 @@ def run_case(case: Path | None, output: Path | None = None) -> int:
                 failed_at = time.monotonic()
             if all(c is not None for c in codes):
                 break
-            # The others notice a failure within the liveness timeout; past that, stop them.
-            if first_failure is not None and time.monotonic() - failed_at > silence_s + 2.0:
+            # Exit code 2 is bad input: nothing to wait for. Otherwise the others notice a
+            # failure within the liveness timeout; past that, stop them.
+            if first_failure is not None and (
+                first_failure.popen.returncode == 2 or time.monotonic() - failed_at > silence_s + 2.0
+            ):
                 break
             time.sleep(0.05)
     except KeyboardInterrupt:
