@@ -30,8 +30,10 @@ BeamModel::BeamModel(std::vector<BodySpec> bodies_) : bodies(std::move(bodies_))
 
     const Eigen::Vector2d axis = (body.end - body.start).normalized();
     const Eigen::Vector2d normal(-axis.y(), axis.x());
-    for (auto [node, type] : {std::pair{first, body.start_support}, std::pair{first + body.elements, body.end_support}})
-      if (type != Support::Free) supports.push_back({node, type, normal});
+    std::vector<std::pair<int, Support>> at = {{0, body.start_support}, {body.elements, body.end_support}};
+    at.insert(at.end(), body.node_supports.begin(), body.node_supports.end());
+    for (auto [node, type] : at)
+      if (type != Support::Free) supports.push_back({first + node, type, normal});
   }
 }
 

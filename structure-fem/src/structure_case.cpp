@@ -66,10 +66,16 @@ RayleighCoefficients read_damping(Section& beam) {
 
 void read_beam(Section& beam, BodySpec& body) {
   unknown_keys_first(beam, {"elements", "start", "end", "nonlinear", "plane", "alpha1", "alpha2", "damping_ratios",
-                            "damping_frequencies"});
+                            "damping_frequencies", "supports"});
   body.elements = static_cast<int>(beam.integer("elements", Bounds::at_least(1)));
   body.start_support = kSupports.at(beam.text("start", keys_of(kSupports)));
   body.end_support = kSupports.at(beam.text("end", keys_of(kSupports)));
+  for (Section& support : beam.tables("supports")) {  // [[bodies.beam.supports]]: node = i, type = "..."
+    unknown_keys_first(support, {"node", "type"});
+    const int node = static_cast<int>(support.integer("node", Bounds::between(0, static_cast<double>(body.elements))));
+    body.node_supports.emplace_back(node, kSupports.at(support.text("type", keys_of(kSupports))));
+    support.finish();
+  }
   body.nonlinear = beam.flag_or("nonlinear", false);
   body.plane = beam.text("plane", {"stress", "strain"}) == "strain" ? PlaneModel::Strain : PlaneModel::Stress;
   body.damping = read_damping(beam);

@@ -117,5 +117,14 @@ TEST(StructureCase, MisspeltStructureKeyIsAnError) {
   EXPECT_NE(message.find("plate.toml: structure.newmark_beat: unknown key"), std::string::npos) << message;
 }
 
+TEST(StructureCase, InteriorSupportNodeMustLieOnTheBody) {
+  const std::string support = "plane = \"strain\"\n[[bodies.beam.supports]]\nnode = 21\ntype = \"pinned\"";
+  const std::string message = error_of(replaced(kPlateCase, "plane = \"strain\"", support));
+  EXPECT_NE(message.find("plate.toml: bodies[1].beam.supports[0].node: = 21: expected an integer in [0, 20]"), std::string::npos)
+      << message;
+  const std::string good = "plane = \"strain\"\n[[bodies.beam.supports]]\nnode = 10\ntype = \"pinned\"";
+  EXPECT_EQ(error_of(replaced(kPlateCase, "plane = \"strain\"", good)), "");
+}
+
 }  // namespace
 }  // namespace mpsfem::structure

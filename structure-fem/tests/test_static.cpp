@@ -62,6 +62,20 @@ TEST(StructureStatic, InclinedCantileverTipLoadNormalToAxis) {
   EXPECT_LT(relative_error(deflection, 100.0 / (3.0 * s.EI)), kStaticTolerance);
 }
 
+TEST(StructureStatic, TwoSpanBeamOnAnInteriorSupport) {
+  // Pinned at both ends and at mid-length: by symmetry each span is a propped cantilever,
+  // whose deflection at mid-span is q l^4 / (192 EI) with l = L / 2.
+  BodySpec body = strip(20, Support::Pinned, Support::Roller);
+  body.node_supports = {{10, Support::Roller}};
+  const BeamModel model({body});
+  const BeamSection s = model.elements.front().section;
+  const double q = -50.0, l = 0.5;
+  const Eigen::VectorXd y = static_displacement(model, uniform_line_load(model, 0, {0.0, q}));
+  EXPECT_LT(relative_error(y[node_dof(model, 0, 5, 1)], q * std::pow(l, 4) / (192.0 * s.EI)), kStaticTolerance);
+  EXPECT_DOUBLE_EQ(y[node_dof(model, 0, 10, 1)], 0.0);
+  EXPECT_NEAR(y[node_dof(model, 0, 10, 2)], 0.0, 1e-12);  // no rotation over the middle support
+}
+
 TEST(StructureStatic, PinnedRollerUniformLoadMidspan) {
   // Simply supported: 5 q L^4 / (384 EI); the roller must let the span slide axially.
   const BeamModel model({strip(10, Support::Pinned, Support::Roller)});

@@ -37,6 +37,7 @@ struct BodySpec {
   int elements = 1;
   Support start_support = Support::Clamped;
   Support end_support = Support::Free;
+  std::vector<std::pair<int, Support>> node_supports;  // more supports: (node index along the body, type)
   bool nonlinear = false;  // corotational large-displacement formulation
   RayleighCoefficients damping;
 };
