@@ -1,4 +1,4 @@
-"""Entry point behind ./mpsfem: `python -m mpsfem_launch run [CASE] [--output DIR]`."""
+"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|bench ...`."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from .bench import BENCHMARKS, run_benchmark
+from .replay import replay_structure
 from .run import run_case
 
 
@@ -19,9 +20,15 @@ def main(argv: list[str] | None = None) -> int:
     bench = commands.add_parser("bench", help="benchmarks that print figures")
     bench.add_argument("what", choices=sorted(BENCHMARKS))
     bench.add_argument("args", nargs=argparse.REMAINDER)
+    replay = commands.add_parser("replay", help="run one solver alone on a run's recorded interface data")
+    replay.add_argument("solver", choices=["structure"])
+    replay.add_argument("run", type=Path, help="the output folder of a coupled run")
+    replay.add_argument("--output", type=Path, help="folder for the replay's output (default: RUN/replay)")
     args = parser.parse_args(argv)
     if args.command == "run":
         return run_case(args.case, args.output.resolve() if args.output else None)
+    if args.command == "replay":
+        return replay_structure(args.run.resolve(), args.output.resolve() if args.output else None)
     return run_benchmark(args.what, args.args)
 
 
