@@ -79,7 +79,9 @@ def load_scene(case_path: Path, output: Path | None = None) -> Scene:
     if "fluid" not in case:
         raise CaseError(f"{case_path}: fluid: missing (every scene has a fluid)")
     fluid = _solver_command(case_path, case["fluid"], "fluid", FLUID_SOLVERS)
-    coupled = any(body.get("flexible", False) for body in case.get("bodies", []))
+    # `[structure] solver = "rigid"` holds every body still: the fluid runs alone.
+    rigid = case.get("structure", {}).get("solver") == "rigid"
+    coupled = not rigid and any(body.get("flexible", False) for body in case.get("bodies", []))
     structure: list[str] = []
     if coupled:
         if "structure" not in case:
