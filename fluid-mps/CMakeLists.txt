@@ -1,4 +1,4 @@
-# MPS fluid solver: the model library and its tests (executables, output and benchmark: not yet).
+# MPS fluid solver: the model library, the fluid-only executable and the tests (benchmark: not yet).
 add_library(mpsfem_fluid
   src/particles.cpp
   src/kernel.cpp
@@ -31,3 +31,15 @@ add_executable(test_fluid_hydrostatic tests/test_hydrostatic.cpp)
 target_link_libraries(test_fluid_hydrostatic PRIVATE mpsfem_fluid GTest::gtest_main)
 gtest_discover_tests(test_fluid_hydrostatic TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
                      PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 900)
+
+# The fluid-only executable: mpsfem-fluid --case FILE --output DIR.
+add_executable(mpsfem-fluid app/main.cpp)
+target_link_libraries(mpsfem-fluid PRIVATE mpsfem_fluid mpsfem_protocol CLI11::CLI11 fmt::fmt)
+
+# Dam break (Martin & Moyce 1952) with a = 20 spacings: surge front, column height, volume.
+# About 20 s of CPU. Labelled validation while the front and column height are outside 5% (see CASE.md).
+add_executable(test_fluid_dambreak tests/test_dambreak.cpp)
+target_link_libraries(test_fluid_dambreak PRIVATE mpsfem_fluid GTest::gtest_main)
+target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${CMAKE_SOURCE_DIR}/../shared/data/dambreak")
+gtest_discover_tests(test_fluid_dambreak TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 600)

@@ -15,7 +15,10 @@ void detect_free_surface(Particles& particles, const NeighbourList& neighbours, 
       continue;
     }
     const double ratio = particles.number_density[i] / model.n0;
-    bool surface = ratio < model.thresholds.density_alone;
+    // A wall particle has dummies behind it, so F says little; below beta n0 it lies at the waterline
+    // (submerged ones have n = n0). Left as an unknown, its low n gives it a strong suction.
+    const double alone = particles.kind[i] == Kind::Wall ? model.thresholds.density : model.thresholds.density_alone;
+    bool surface = ratio < alone;
     if (!surface && ratio < model.thresholds.density) {
       Vec2 f = Vec2::Zero();
       const Vec2& ri = particles.position[i];

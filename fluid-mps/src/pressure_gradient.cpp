@@ -16,11 +16,15 @@ void correct_velocity_and_move(Particles& particles, const NeighbourList& neighb
   for (int i = 0; i < n; ++i) {
     if (particles.kind[i] != Kind::Fluid) continue;
     const Vec2& ri = particles.position[i];
-    const double pi = std::max(particles.pressure[i], 0.0);
+    double pi = std::max(particles.pressure[i], 0.0), sign = 1.0;
+    if (model.form == GradientForm::Minimum) {
+      neighbours.for_each(i, model.re, [&](int j, double) { pi = std::min(pi, std::max(particles.pressure[j], 0.0)); });
+      sign = -1.0;
+    }
     Vec2 sum = Vec2::Zero();
     neighbours.for_each(i, model.re, [&](int j, double r) {
       if (r > 0.0)
-        sum += (std::max(particles.pressure[j], 0.0) + pi) / (r * r) * kernel_weight(r, model.re) *
+        sum += (std::max(particles.pressure[j], 0.0) + sign * pi) / (r * r) * kernel_weight(r, model.re) *
                (particles.position[j] - ri);
     });
     gradient[i] = scale * sum;

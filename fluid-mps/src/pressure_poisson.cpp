@@ -14,8 +14,8 @@ bool is_unknown(const Particles& p, int i) { return p.kind[i] != Kind::Dummy && 
 }  // namespace
 
 void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
-                               const std::vector<Vec2>& velocity_star, const PoissonModel& model, double dt,
-                               PoissonSystem& system) {
+                               const std::vector<Vec2>& velocity_star, const std::vector<double>& number_density,
+                               const PoissonModel& model, double dt, PoissonSystem& system) {
   const int n = static_cast<int>(particles.size());
   system.unknown_of_particle.assign(particles.size(), -1);
   system.particle_of_unknown.clear();
@@ -81,9 +81,13 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
                         kernel_weight(r, model.re_divergence);
       });
       divergence *= divergence_scale;
-      const double compression = (particles.number_density[i] - model.n0_number_density) / model.n0_number_density;
+      const double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;
       // Negated eq. 8 (the matrix holds -<lap>).
-      system.rhs[row] = -velocity_source * divergence + density_source * compression;
+      // The compressibility term is kappa rho/dt^2 (p^{k+1} - p^k): with p^k on the right-hand side it keeps the
+      // matrix SPD without biasing a steady pressure (a bare diagonal shift screens the pressure over a length
+      // dt / sqrt(kappa rho), 0.4 m for kappa = 1e-9 and dt = 4e-4 s: half the hydrostatic pressure was missing).
+      system.rhs[row] = -velocity_source * divergence + density_source * compression +
+                        diagonal_shift * std::max(particles.pressure[i], 0.0);
     }
   }
 }

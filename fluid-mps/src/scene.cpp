@@ -22,6 +22,10 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
   s.kinematic_viscosity = fluid.number_or("kinematic_viscosity", s.kinematic_viscosity, Bounds::non_negative());
   if (fluid.has("gravity")) s.gravity = point(fluid, "gravity");
   s.gamma = fluid.number_or("gamma", s.gamma, Bounds::between(0.0, 1.0));
+  s.gradient_form = fluid.text_or("pressure_gradient", s.gradient_form == GradientForm::Sum ? "sum" : "minimum",
+                                  {"sum", "minimum"}) == "sum" ? GradientForm::Sum
+                                                                                          : GradientForm::Minimum;
+  s.predicted_density = fluid.text_or("density_source", "current", {"current", "predicted"}) == "predicted";
   s.compressibility = fluid.number_or("compressibility", s.compressibility, Bounds::non_negative());
   scene.output_every = static_cast<int>(fluid.integer_or("output_every", scene.output_every, Bounds::at_least(1)));
   s.collision_distance = fluid.number_or("collision_distance", s.collision_distance, Bounds::between(0.0, 1.0));

@@ -63,7 +63,12 @@ StepReport Simulation::step(double dt) {
                    {settings_.collision_distance * settings_.spacing, settings_.collision_restitution}, velocity_star_);
   report.ms_rest += watch.lap_ms();
 
-  assemble_pressure_poisson(particles_, neighbours_, velocity_star_,
+  if (settings_.predicted_density)
+    predicted_number_density(particles_, neighbours_, velocity_star_, dt, radii_.number_density, radii_.largest(),
+                             source_density_);
+  else
+    source_density_ = particles_.number_density;
+  assemble_pressure_poisson(particles_, neighbours_, velocity_star_, source_density_,
                             {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, radii_.divergence,
                              lattice_.n0_divergence, lattice_.n0_number_density, settings_.density, settings_.gamma,
                              settings_.compressibility},
@@ -82,7 +87,7 @@ StepReport Simulation::step(double dt) {
     if (poisson_.unknown_of_particle[i] < 0) particles_.pressure[i] = 0.0;
   for (int k = 0; k < report.unknowns; ++k) particles_.pressure[unknowns[k]] = pressure_unknowns_[k];
   interpolate_dummy_pressure(particles_, neighbours_, {radii_.number_density, settings_.density, settings_.gravity});
-  correct_velocity_and_move(particles_, neighbours_, {radii_.gradient, lattice_.n0_gradient, settings_.density},
+  correct_velocity_and_move(particles_, neighbours_, {radii_.gradient, lattice_.n0_gradient, settings_.density, settings_.gradient_form},
                             velocity_star_, dt);
   // Body particles move with their prescribed velocity (zero for fixed walls).
   for (std::size_t i = 0; i < particles_.size(); ++i)

@@ -1,15 +1,20 @@
-// Pressure-gradient correction (paper eq. 3, with p_j + p_i as written) and the position
-// update of the fluid particles.
+// Pressure-gradient correction (paper eq. 3: p_j + p_i as written, or Koshizuka's p_j - p_min)
+// and the position update of the fluid particles.
 #pragma once
 
 #include "mpsfem/fluid/cell_list.hpp"
 
 namespace mpsfem::fluid {
 
+// Sum: (p_j + p_i) as the paper writes eq. 3. Minimum: (p_j - p_min,i) of Koshizuka et al.,
+// p_min,i the smallest pressure among i and its gradient neighbours.
+enum class GradientForm { Sum, Minimum };
+
 struct PressureGradientModel {
   double re;
   double n0;
   double density;
+  GradientForm form = GradientForm::Sum;
 };
 
 // For fluid particles: v = v* - dt/rho <grad p>, r += dt v. Negative pressures count as

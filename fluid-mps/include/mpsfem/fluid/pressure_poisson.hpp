@@ -3,8 +3,8 @@
 //   <lap p>_i = (1 - gamma) rho/dt div V*_i - gamma rho/dt^2 (n_i - n0)/n0.
 // Unknowns are the fluid and wall particles that are not on the free surface. The
 // equation is negated so the matrix is symmetric positive definite: surface neighbours
-// (p = 0) only add to the diagonal, and a small compressibility term rho/dt^2 * kappa on
-// the diagonal keeps a blob without any surface particle solvable.
+// (p = 0) only add to the diagonal, and a small compressibility term kappa rho/dt^2 (p^{k+1} - p^k)
+// (diagonal shift plus p^k on the right-hand side) keeps a blob without any surface particle solvable.
 #pragma once
 
 #include "mpsfem/fluid/cell_list.hpp"
@@ -34,9 +34,10 @@ struct PoissonSystem {
   std::vector<int> unknown_of_particle;  // -1 for Dirichlet (surface) and dummy particles
 };
 
-// Needs number_density and free_surface of this step; velocity_star from the explicit stage.
+// Needs free_surface of this step; velocity_star from the explicit stage; number_density: the n of
+// the source term (n^k of the paper, or n* at the predicted positions), one per particle.
 void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
-                               const std::vector<Vec2>& velocity_star, const PoissonModel& model, double dt,
-                               PoissonSystem& system);
+                               const std::vector<Vec2>& velocity_star, const std::vector<double>& number_density,
+                               const PoissonModel& model, double dt, PoissonSystem& system);
 
 }  // namespace mpsfem::fluid

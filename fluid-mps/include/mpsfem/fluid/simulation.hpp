@@ -7,6 +7,7 @@
 #include "mpsfem/fluid/collision.hpp"
 #include "mpsfem/fluid/free_surface.hpp"
 #include "mpsfem/fluid/kernel.hpp"
+#include "mpsfem/fluid/pressure_gradient.hpp"
 #include "mpsfem/fluid/ppe_solvers.hpp"
 #include "mpsfem/fluid/pressure_poisson.hpp"
 #include "mpsfem/fluid/time_step.hpp"
@@ -24,9 +25,12 @@ struct FluidSettings {
   // Radii in spacings, per model.
   double radius_number_density = 2.1, radius_gradient = 2.1, radius_divergence = 2.1, radius_laplacian = 4.0;
   double gamma = 0.01;
-  double compressibility = 1e-9;  // 1/Pa
+  GradientForm gradient_form = GradientForm::Minimum;  // see CASE.md: the paper's Sum form is unstable here
+  // n of the number-density source: false: n^k (paper eq. 8); true: n* at x* = x^k + dt V*.
+  bool predicted_density = false;
+  double compressibility = 1e-12;  // 1/Pa
   FreeSurfaceThresholds free_surface;
-  double collision_distance = 0.5;  // in spacings; 0: no collision model
+  double collision_distance = 0.5;  // in spacings; 0: no collision model (not in the paper; see CASE.md)
   double collision_restitution = 0.2;
   std::string ppe_solver = "cg-ic";
   double ppe_tolerance = 1e-8;
@@ -82,6 +86,7 @@ class Simulation {
   NeighbourList neighbours_;
   PoissonSystem poisson_;
   std::vector<Vec2> velocity_star_;
+  std::vector<double> source_density_;
   Eigen::VectorXd pressure_unknowns_;
   double time_ = 0.0;
   long steps_ = 0;
