@@ -33,7 +33,7 @@ gtest_discover_tests(test_fluid_hydrostatic TEST_PREFIX "fluid." DISCOVERY_TIMEO
                      PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 900)
 
 # The fluid-only executable: mpsfem-fluid --case FILE --output DIR.
-add_executable(mpsfem-fluid app/main.cpp)
+add_executable(mpsfem-fluid app/main.cpp app/fluid_output.cpp app/coupled_fluid.cpp)
 target_link_libraries(mpsfem-fluid PRIVATE mpsfem_fluid mpsfem_protocol CLI11::CLI11 fmt::fmt)
 
 # Dam break (Martin & Moyce 1952) with a = 20 spacings: surge front, column height, volume.

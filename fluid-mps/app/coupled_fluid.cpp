@@ -1,0 +1,89 @@
+#include "coupled_fluid.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mpsfem::fluid {
+
+using protocol::FloatArray;
+using protocol::List;
+using protocol::Map;
+
+CoupledFluid::CoupledFluid(const Scene& scene, Simulation& simulation, FluidOutput& output)
+    : scene_(scene), simulation_(simulation), output_(output), flexible_index_(scene.bodies.size(), -1) {
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    if (!scene.bodies[b].flexible) continue;
+    flexible_index_[b] = static_cast<int>(flexible_names_.size());
+    flexible_names_.push_back(scene.bodies[b].name);
+  }
+  const Particles& p = simulation.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] != kNoBody && flexible_index_[static_cast<std::size_t>(p.body[i])] >= 0) interface_ids_.push_back(p.id[i]);
+  std::sort(interface_ids_.begin(), interface_ids_.end());
+}
+
+std::vector<std::size_t> CoupledFluid::slots() const {
+  const Particles& p = simulation_.particles();
+  const std::int64_t largest = p.size() ? *std::max_element(p.id.begin(), p.id.end()) : 0;
+  std::vector<std::size_t> slot_of_id(static_cast<std::size_t>(largest) + 1, p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) slot_of_id[static_cast<std::size_t>(p.id[i])] = i;
+  std::vector<std::size_t> out(interface_ids_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto id = static_cast<std::size_t>(interface_ids_[k]);
+    if (id >= slot_of_id.size() || slot_of_id[id] == p.size())
+      throw std::runtime_error("structure particle " + std::to_string(id) + " left the fluid domain");
+    out[k] = slot_of_id[id];
+  }
+  return out;
+}
+
+Map CoupledFluid::hello() {
+  const Particles& p = simulation_.particles();
+  const std::vector<std::size_t> at = slots();
+  const std::uint64_t n = at.size();
+  FloatArray position = FloatArray::zeros({n, 2}), normal = position, area = FloatArray::zeros({n});
+  List body;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = at[k];
+    const Body& b = scene_.bodies[static_cast<std::size_t>(p.body[i])];
+    position.at(k, 0) = p.position[i].x(), position.at(k, 1) = p.position[i].y();
+    if (p.kind[i] == Kind::Wall) {  // the wall layer carries the load; dummies only move
+      const Vec2 outward = plate_surface_normal(b.plate, p.position[i]);
+      normal.at(k, 0) = outward.x(), normal.at(k, 1) = outward.y();
+      area.values[k] = scene_.fluid.spacing;
+    }
+    body.emplace_back(flexible_index_[static_cast<std::size_t>(p.body[i])]);
+  }
+  List names(flexible_names_.begin(), flexible_names_.end());
+  return {{"role", "fluid"}, {"solver", "mps"}, {"bodies", names},
+          {"points", Map{{"position", position}, {"normal", normal}, {"area", area}, {"body", body}}}};
+}
+
+std::optional<Map> CoupledFluid::configure(const protocol::Message& config) {
+  dt_ = config.reader().number("dt");
+  return std::nullopt;
+}
+
+Map CoupledFluid::advance(const protocol::Message& message) {
+  const auto n = static_cast<std::int64_t>(interface_ids_.size());
+  const protocol::Reader data = message.reader();
+  const FloatArray& position = data.array("position", {n, 2});
+  const FloatArray& velocity = data.array("velocity", {n, 2});
+  Particles& p = simulation_.particles();
+  // The structure particles move as walls with the commanded velocity during the step...
+  std::vector<std::size_t> at = slots();
+  for (std::size_t k = 0; k < at.size(); ++k) p.velocity[at[k]] = Vec2(velocity.at(k, 0), velocity.at(k, 1));
+  const StepReport report = simulation_.step(dt_);
+  // ...and end it exactly where the structure puts them.
+  at = slots();
+  FloatArray pressure = FloatArray::zeros({at.size()});
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const std::size_t i = at[k];
+    p.position[i] = Vec2(position.at(k, 0), position.at(k, 1));
+    if (p.kind[i] == Kind::Wall) pressure.values[k] = p.pressure[i];
+  }
+  output_.record(simulation_, report);
+  return {{"pressure", pressure}};
+}
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,35 @@
+// The fluid as the protocol's `fluid` participant (protocol/SPEC.md): its interface is every
+// wall and dummy particle of the flexible bodies; each ADVANCE moves them where the coupler
+// says, one MPS step runs, and the RESULT carries the wall particles' pressures.
+#pragma once
+
+#include <optional>
+
+#include "fluid_output.hpp"
+#include "mpsfem/protocol/participant.hpp"
+
+namespace mpsfem::fluid {
+
+class CoupledFluid : public protocol::Solver {
+ public:
+  CoupledFluid(const Scene& scene, Simulation& simulation, FluidOutput& output);
+
+  protocol::Map hello() override;
+  std::optional<protocol::Map> configure(const protocol::Message& config) override;
+  protocol::Map advance(const protocol::Message& advance) override;
+  void finish() override { output_.finish(simulation_); }
+
+ private:
+  // Slot of each interface particle now (particles are reordered and may be removed).
+  std::vector<std::size_t> slots() const;
+
+  const Scene& scene_;
+  Simulation& simulation_;
+  FluidOutput& output_;
+  std::vector<std::string> flexible_names_;
+  std::vector<int> flexible_index_;    // scene body -> index among the flexible bodies, or -1
+  std::vector<std::int64_t> interface_ids_;  // particle ids, in HELLO order
+  double dt_ = 0.0;
+};
+
+}  // namespace mpsfem::fluid

@@ -1,0 +1,108 @@
+#include "fluid_output.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace mpsfem::fluid {
+
+namespace {
+
+void write_snapshot(const fs::path& path, const Particles& p, double time, long step) {
+  io::H5Series out(path);
+  const std::size_t n = p.size();
+  std::vector<double> position(2 * n), velocity(2 * n);
+  std::vector<std::int64_t> kind(n), surface(n), id(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    position[2 * i] = p.position[i].x();
+    position[2 * i + 1] = p.position[i].y();
+    velocity[2 * i] = p.velocity[i].x();
+    velocity[2 * i + 1] = p.velocity[i].y();
+    kind[i] = static_cast<std::int64_t>(p.kind[i]);
+    surface[i] = p.free_surface[i];
+    id[i] = p.id[i];
+  }
+  out.attribute("time", time);
+  out.attribute("step", static_cast<std::int64_t>(step));
+  out.attribute("kind_codes", "0 fluid, 1 wall, 2 dummy");
+  out.fixed("position", position, {n, 2});
+  out.fixed("velocity", velocity, {n, 2});
+  out.fixed("pressure", p.pressure, {n});
+  out.fixed("kind", kind, {n});
+  out.fixed("free_surface", surface, {n});
+  out.fixed("id", id, {n});
+}
+
+// XDMF 3 temporal collection of Polyvertex grids, rewritten after every snapshot.
+template <class Entry>
+void write_xdmf(const fs::path& path, const std::vector<Entry>& entries) {
+  const fs::path temporary = path.string() + ".tmp";
+  {
+    std::ofstream x(temporary);
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+         "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const Entry& e : entries) {
+      const std::string h5 = "snapshots/" + e.file;
+      x << fmt::format("<Grid Name=\"t{:.6f}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n", e.time, e.time);
+      x << fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", e.count);
+      x << fmt::format("<Geometry GeometryType=\"XY\"><DataItem Dimensions=\"{} 2\" NumberType=\"Float\" Precision=\"8\" "
+                       "Format=\"HDF\">{}:/position</DataItem></Geometry>\n",
+                       e.count, h5);
+      auto attribute = [&](const char* name, const char* type, const char* number, int precision, int width) {
+        x << fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\"><DataItem Dimensions=\"{}{}\" "
+                         "NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:/{}</DataItem></Attribute>\n",
+                         name, type, e.count, width == 2 ? " 2" : "", number, precision, h5, name);
+      };
+      attribute("velocity", "Vector", "Float", 8, 2);
+      attribute("pressure", "Scalar", "Float", 8, 1);
+      attribute("kind", "Scalar", "Int", 8, 1);
+      attribute("free_surface", "Scalar", "Int", 8, 1);
+      x << "</Grid>\n";
+    }
+    x << "</Grid>\n</Domain>\n</Xdmf>\n";
+  }
+  fs::rename(temporary, path);
+}
+
+}  // namespace
+
+FluidOutput::FluidOutput(const fs::path& output, const Scene& scene, const std::string& case_path,
+                         const Simulation& simulation)
+    : output_(output), scene_(scene), h5_(output / "fluid.h5") {
+  fs::create_directories(output / "snapshots");
+  h5_.attribute("case", case_path);
+  h5_.attribute("spacing", scene.fluid.spacing);
+  h5_.attribute("end_time", scene.end_time);
+  for (const Probe& probe : scene.probes) probes_.push_back(&h5_.series("probes/" + probe.name, {2}));  // rows: time, value
+  steps_ = &h5_.series("steps", {7});
+  h5_.attribute("steps_columns", "time dt ppe_iterations ppe_residual max_speed fluid_particles ppe_unknowns");
+  h5_.attribute("probe_columns", "time value (pressure [Pa] or level [m])");
+  h5_.start();
+  snapshot(simulation);
+}
+
+void FluidOutput::snapshot(const Simulation& sim) {
+  const std::string name = fmt::format("step_{:06d}.h5", sim.steps());
+  write_snapshot(output_ / "snapshots" / name, sim.particles(), sim.time(), sim.steps());
+  snapshots_.push_back({sim.time(), name, sim.particles().size()});
+  write_xdmf(output_ / "snapshots.xdmf", snapshots_);
+}
+
+void FluidOutput::record(const Simulation& sim, const StepReport& report) {
+  const Particles& p = sim.particles();
+  for (std::size_t k = 0; k < scene_.probes.size(); ++k)
+    probes_[k]->append({sim.time(), measure(scene_.probes[k], p, scene_.fluid.spacing, sim.radii().number_density)});
+  steps_->append({sim.time(), report.dt, static_cast<double>(report.ppe.iterations), report.ppe.residual,
+                  fastest_fluid_particle(p).speed, static_cast<double>(p.count(Kind::Fluid)),
+                  static_cast<double>(report.unknowns)});
+  h5_.flush();
+  if (sim.steps() % scene_.output_every == 0) snapshot(sim);
+}
+
+void FluidOutput::finish(const Simulation& sim) {
+  if (sim.steps() % scene_.output_every != 0) snapshot(sim);
+}
+
+}  // namespace mpsfem::fluid
