@@ -5,6 +5,9 @@
 #   podman --runtime runc run --rm --network=host mpsfem run        # the demo
 ARG BASE=debian:bookworm-slim
 FROM ${BASE}
+# Where the package registries sit behind a TLS proxy: mount its CA bundle into the build
+# and pass its path here (pip reads PIP_CERT); unset, pip uses its own CA list.
+ARG PIP_CERT
 RUN apt-get update && apt-get install -y --no-install-recommends python3 python3-venv ca-certificates \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/mpsfem
