@@ -15,7 +15,8 @@ add_library(mpsfem_fluid
   src/particle_generation.cpp
   src/simulation.cpp
   src/probes.cpp
-  src/scene.cpp)
+  src/scene.cpp
+  src/wave_theory.cpp)
 target_include_directories(mpsfem_fluid PUBLIC include)
 target_link_libraries(mpsfem_fluid PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX mpsfem_case PRIVATE cholmod fmt::fmt)
 
@@ -43,3 +44,9 @@ target_link_libraries(test_fluid_dambreak PRIVATE mpsfem_fluid GTest::gtest_main
 target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${CMAKE_SOURCE_DIR}/../shared/data/dambreak")
 gtest_discover_tests(test_fluid_dambreak TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
                      PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 600)
+
+# Piston wavemaker theory against ../shared/data/wavemaker (default suite).
+add_executable(test_fluid_wave_theory tests/test_wave_theory.cpp)
+target_link_libraries(test_fluid_wave_theory PRIVATE mpsfem_fluid GTest::gtest_main)
+target_compile_definitions(test_fluid_wave_theory PRIVATE MPSFEM_WAVEMAKER_DATA="${CMAKE_SOURCE_DIR}/../shared/data/wavemaker")
+gtest_discover_tests(test_fluid_wave_theory TEST_PREFIX "fluid." PROPERTIES LABELS fluid)
