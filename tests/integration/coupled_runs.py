@@ -9,48 +9,15 @@ import tomllib
 from pathlib import Path
 
 import h5py
+import tomli_w
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "cases" / "demo.toml"
 
 
-def toml_value(value) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return f'"{value}"'
-    if isinstance(value, list):
-        return "[" + ", ".join(toml_value(v) for v in value) + "]"
-    return repr(value)
-
-
 def write_case(path: Path, case: dict) -> Path:
-    """Writes a case dict as TOML (tables and arrays of tables, as case files use)."""
-    lines: list[str] = []
-
-    def table(prefix: str, values: dict, array: bool = False) -> None:
-        scalars = {k: v for k, v in values.items() if not isinstance(v, dict) and not _is_tables(v)}
-        lines.append(f"[[{prefix}]]" if array else f"[{prefix}]")
-        lines.extend(f"{k} = {toml_value(v)}" for k, v in scalars.items())
-        for k, v in values.items():
-            if isinstance(v, dict):
-                table(f"{prefix}.{k}", v)
-            elif _is_tables(v):
-                for item in v:
-                    table(f"{prefix}.{k}", item, array=True)
-
-    for name, value in case.items():
-        if _is_tables(value):
-            for item in value:
-                table(name, item, array=True)
-        else:
-            table(name, value)
-    path.write_text("\n".join(lines) + "\n")
+    path.write_bytes(tomli_w.dumps(case).encode())
     return path
-
-
-def _is_tables(value) -> bool:
-    return isinstance(value, list) and bool(value) and all(isinstance(v, dict) for v in value)
 
 
 def demo_case(**sections) -> dict:

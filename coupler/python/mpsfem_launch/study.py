@@ -1,0 +1,129 @@
+"""`./mpsfem study coupling [CASE]`: the cost and the accuracy of k, the number of fluid steps
+per structure step, measured on one case.
+
+Each k runs into OUTPUT/k<k>/ and is skipped when it already finished there, so a study
+that stopped (or was stopped) goes on where it left off. The table (OUTPUT/coupling_study.md)
+and the plot (OUTPUT/coupling_study.png) are written from whatever runs are complete.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+import tomllib
+from pathlib import Path
+
+import tomli_w
+
+from .coupling_metrics import Recording, difference_against, fluid_work, largest_motion_node, structure_work
+from .run import DEMO, run_case, say
+from .scene import ROOT
+
+DEFAULT_K = (1, 2, 5, 10, 20, 50)
+
+
+def _run_one(case: dict, k: int, folder: Path) -> dict:
+    done = folder / "done.json"
+    if done.exists():
+        return json.loads(done.read_text())
+    folder.mkdir(parents=True, exist_ok=True)
+    variant = json.loads(json.dumps(case))  # deep copy
+    variant.setdefault("coupling", {})["substeps"] = k
+    variant["coupling"]["record"] = "all"
+    case_file = folder / "case.toml"
+    case_file.write_bytes(tomli_w.dumps(variant).encode())
+    started = time.monotonic()
+    code = run_case(case_file, folder / "run")
+    summary = {"k": k, "exit": code, "wall_s": time.monotonic() - started}
+    done.write_text(json.dumps(summary) + "\n")
+    return summary
+
+
+def _figures(summary: dict, folder: Path, reference: Recording | None, node: int | None) -> dict:
+    row = dict(summary)
+    recording_file = folder / "run" / "interface.h5"
+    if not recording_file.exists():
+        return row
+    r = Recording.read(recording_file)
+    row["simulated_s"] = float(r.ticks[-1]) * 1e-9
+    row["jump_m"] = float(r.jump.max())
+    row["work_fluid_J"] = fluid_work(r)
+    row["work_structure_J"] = structure_work(r)
+    if reference is not None and node is not None:
+        row["difference"] = difference_against(r, reference, node)
+    row["stable"] = summary["exit"] == 0 and all(math.isfinite(v) for v in (row["jump_m"], row["work_fluid_J"]))
+    return row
+
+
+def _table(rows: list[dict], case: Path) -> str:
+    lines = [
+        f"# Coupling study: {case.name}",
+        "",
+        "k = fluid steps per structure step. difference: largest deviation of the most-moving node's (u, v)",
+        "from the k = 1 run at common times, relative to its largest k = 1 motion. jump: largest gap between",
+        "extrapolated and computed interface positions at a window's end. work: energy passed across the",
+        "interface, from the fluid's pressures on the moving points and from the nodal loads on the structure.",
+        "",
+        "| k | stable | wall time [s] | difference vs k=1 | jump [m] | work, fluid side [J/m] | work, structure side [J/m] | mismatch |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        if "work_fluid_J" not in row:
+            lines.append(f"| {row['k']} | no (exit {row['exit']}) | {row['wall_s']:.1f} | | | | | |")
+            continue
+        wf, ws = row["work_fluid_J"], row["work_structure_J"]
+        mismatch = abs(wf - ws) / max(abs(wf), abs(ws), 1e-300)
+        lines.append(
+            f"| {row['k']} | {'yes' if row['stable'] else 'no'} | {row['wall_s']:.1f} | {row.get('difference', float('nan')):.2e} "
+            f"| {row['jump_m']:.2e} | {wf:.4e} | {ws:.4e} | {mismatch:.1e} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _plot(rows: list[dict], file: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    done = [r for r in rows if "work_fluid_J" in r]
+    if not done:
+        return
+    ks = [r["k"] for r in done]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+    axes[0].loglog(ks[1:], [r["difference"] for r in done[1:]], "o-")
+    axes[0].set(xlabel="k", ylabel="difference vs k = 1", title="accuracy")
+    axes[1].loglog(ks, [max(r["jump_m"], 1e-16) for r in done], "o-")
+    axes[1].set(xlabel="k", ylabel="position jump [m]", title="interface jump")
+    axes[2].semilogx(ks, [r["wall_s"] for r in done], "o-")
+    axes[2].set(xlabel="k", ylabel="wall time [s]", title="cost")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(file, dpi=120)
+    plt.close(fig)
+
+
+def coupling_study(case_file: Path | None, ks: list[int], output: Path | None) -> int:
+    case_file = (case_file or DEMO).resolve()
+    with open(case_file, "rb") as f:
+        case = tomllib.load(f)
+    output = output or ROOT / "runs" / f"study-coupling-{case_file.stem}"
+    ks = sorted(set(ks))
+    summaries = []
+    for k in ks:
+        say(f"study: k = {k}")
+        summaries.append(_run_one(case, k, output / f"k{k}"))
+    reference = node = None
+    reference_file = output / f"k{ks[0]}" / "run" / "interface.h5"
+    if reference_file.exists():
+        reference = Recording.read(reference_file)
+        node = largest_motion_node(reference)
+    rows = [_figures(s, output / f"k{s['k']}", reference, node) for s in summaries]
+    table = _table(rows, case_file)
+    (output / "coupling_study.md").write_text(table)
+    _plot(rows, output / "coupling_study.png")
+    print(table)
+    say(f"study: table and plot in {output}")
+    return 0 if all(r.get("stable") for r in rows) else 1

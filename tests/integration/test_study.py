@@ -1,0 +1,44 @@
+"""`mpsfem study coupling` on the demo: the figures it reports behave as the scheme says, and
+a second call picks up the finished runs instead of running them again."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+from coupled_runs import DEMO
+
+
+def study(output):
+    return subprocess.run([sys.executable, "-m", "mpsfem_launch", "study", "coupling", str(DEMO), "--k", "1,5",
+                           "--output", str(output)], capture_output=True, text=True, timeout=300, env=dict(os.environ))
+
+
+def rows(table: str) -> dict[int, list[str]]:
+    out = {}
+    for line in table.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if cells and cells[0].isdigit():
+            out[int(cells[0])] = cells
+    return out
+
+
+def test_coupling_study_reports_the_trade_and_resumes(tmp_path):
+    first = study(tmp_path)
+    assert first.returncode == 0, first.stderr
+    table = rows((tmp_path / "coupling_study.md").read_text())
+    assert set(table) == {1, 5} and all(r[1] == "yes" for r in table.values())
+    difference = {k: float(r[3]) for k, r in table.items()}
+    jump = {k: float(r[4]) for k, r in table.items()}
+    mismatch = {k: float(r[7]) for k, r in table.items()}
+    assert difference[1] == 0.0 and 0.0 < difference[5] < 0.1  # both within 5% of the exact answer
+    assert jump[5] > 10 * jump[1]  # the extrapolation error grows with the window
+    assert mismatch[1] < 0.1 and mismatch[5] < 0.1  # the two sides see the same energy pass
+    assert (tmp_path / "coupling_study.png").stat().st_size > 10_000
+    before = {k: json.loads((tmp_path / f"k{k}" / "done.json").read_text()) for k in (1, 5)}
+    again = study(tmp_path)
+    assert again.returncode == 0
+    assert {k: json.loads((tmp_path / f"k{k}" / "done.json").read_text()) for k in (1, 5)} == before
+    assert "running demo" not in again.stderr  # nothing ran again
