@@ -51,3 +51,10 @@ def test_arrays_keep_shape_and_exact_values():
     out = decode(encode(Message("RESULT", 0, "structure", Time(1, 0, 0, 5), {"displacement": values})))
     assert out.data["displacement"].shape == (7, 3)
     np.testing.assert_array_equal(out.data["displacement"], values)
+
+
+def test_oversized_message_is_rejected_naming_the_limit():
+    payload = (VECTORS / "hello_fluid.msgpack").read_bytes()
+    with pytest.raises(ProtocolError) as error:
+        decode(payload, max_bytes=len(payload) - 1)
+    assert error.value.field == "message" and "exceed the limit" in str(error.value)

@@ -89,3 +89,16 @@ TEST(Reader, ErrorsNameTheField) {
     EXPECT_EQ(e.field(), "data.dt");
   }
 }
+
+TEST(Decoder, OversizedMessageIsRejectedNamingTheLimit) {
+  const std::string bytes = read(kVectors / "hello_fluid.msgpack");
+  DecodeLimits limits;
+  limits.max_bytes = bytes.size() - 1;
+  try {
+    decode(bytes, limits);
+    FAIL() << "accepted a message over the size limit";
+  } catch (const ProtocolError& e) {
+    EXPECT_EQ(e.field(), "message");
+    EXPECT_NE(std::string(e.what()).find("exceed the limit"), std::string::npos) << e.what();
+  }
+}
