@@ -1,4 +1,4 @@
-# MPS fluid solver: the model library, the fluid-only executable and the tests (benchmark: not yet).
+# MPS fluid solver: the model library, the fluid-only executable, the tests and the benchmark.
 add_library(mpsfem_fluid
   src/particles.cpp
   src/kernel.cpp
@@ -44,6 +44,11 @@ target_link_libraries(test_fluid_dambreak PRIVATE mpsfem_fluid GTest::gtest_main
 target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${CMAKE_SOURCE_DIR}/../shared/data/dambreak")
 gtest_discover_tests(test_fluid_dambreak TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
                      PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 600)
+
+# Benchmark (`./mpsfem bench fluid`): ms per step by phase on still-water tanks of 20k-160k particles,
+# 1 and 2 threads, and the PPE solvers on one system. Prints figures only; not a test.
+add_executable(mpsfem-fluid-bench bench/bench.cpp)
+target_link_libraries(mpsfem-fluid-bench PRIVATE mpsfem_fluid fmt::fmt)
 
 # Piston wavemaker theory against ../shared/data/wavemaker (default suite).
 add_executable(test_fluid_wave_theory tests/test_wave_theory.cpp)

@@ -1,0 +1,207 @@
+// mpsfem-fluid-bench (`./mpsfem bench fluid`): still-water tanks of about 20k, 40k, 80k and
+// 160k particles (fluid, wall and dummy), a few MPS steps each on 1 and 2 OpenMP threads:
+// milliseconds per step split into neighbour search, PPE assembly, PPE solve and the rest,
+// PPE iterations, steps/s and the peak resident memory per particle. Then the pressure
+// solvers (CHOLMOD, CG-Jacobi, CG-IC) on one and the same pressure system at equal tolerance.
+//
+// Options: --steps N (timed steps per run, default 2), --warmup N (untimed steps first,
+// default 1), --sizes a,b,... (approximate particle counts), --threads a,b,... (default 1,2).
+#include "mpsfem/fluid/free_surface.hpp"
+#include "mpsfem/fluid/number_density.hpp"
+#include "mpsfem/fluid/particle_generation.hpp"
+#include "mpsfem/fluid/simulation.hpp"
+#include "mpsfem/fluid/viscosity.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace mpsfem::fluid;
+
+constexpr double kSpacing = 0.01;
+
+// Peak resident set size of this process so far, in bytes (VmHWM of /proc/self/status).
+double peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::istringstream fields(line.substr(6));
+      double kib = 0.0;
+      fields >> kib;
+      return kib * 1024.0;
+    }
+  return 0.0;
+}
+
+// A square block of still water, side s lattice cells, in a tank as wide and 1.25 times as
+// high, with the fluid count chosen so fluid + wall + dummy particles come close to `target`.
+Particles still_tank(int target, FluidSettings& settings) {
+  int side = 1;
+  auto total = [](int s) {
+    const int height = static_cast<int>(std::lround(1.25 * s));
+    return s * s + 3 * (s + 6) + 2 * 3 * height;
+  };
+  while (total(side + 1) <= target) ++side;
+  const double width = side * kSpacing, height = std::lround(1.25 * side) * kSpacing;
+  Particles particles;
+  add_tank_walls(particles, width, height, kSpacing);
+  add_water_block(particles, {{0.0, 0.0}, {width, side * kSpacing}}, kSpacing);
+  settings.spacing = kSpacing;
+  settings.domain_lower = {-4 * kSpacing, -4 * kSpacing};
+  settings.domain_upper = {width + 4 * kSpacing, 1e30};
+  return particles;
+}
+
+struct RunFigures {
+  std::size_t particles = 0;
+  double neighbours = 0, assembly = 0, solve = 0, rest = 0, total = 0;  // ms per step
+  double iterations = 0;
+  int unknowns = 0;
+  double peak_bytes_per_particle = 0;
+};
+
+RunFigures time_run(int target, int threads, int warmup, int steps, double baseline_bytes) {
+  omp_set_num_threads(threads);
+  FluidSettings settings;
+  Particles particles = still_tank(target, settings);
+  RunFigures f;
+  f.particles = particles.size();
+  Simulation sim(settings, std::move(particles));
+  for (int k = 0; k < warmup; ++k) sim.step(settings.time.dt);
+  for (int k = 0; k < steps; ++k) {
+    const auto begin = std::chrono::steady_clock::now();
+    const StepReport r = sim.step(settings.time.dt);
+    f.total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+    f.neighbours += r.ms_neighbours;
+    f.assembly += r.ms_assembly;
+    f.solve += r.ms_solve;
+    f.rest += r.ms_rest;
+    f.iterations += r.ppe.iterations;
+    f.unknowns = r.unknowns;
+  }
+  for (double* v : {&f.neighbours, &f.assembly, &f.solve, &f.rest, &f.total, &f.iterations}) *v /= steps;
+  f.peak_bytes_per_particle = (peak_resident_bytes() - baseline_bytes) / static_cast<double>(f.particles);
+  return f;
+}
+
+// The pressure system of a still tank after a few steps (the state the solvers meet in a run).
+struct Snapshot {
+  PoissonSystem system;
+  Eigen::VectorXd previous;  // the pressure of the step before: the warm start of a run
+};
+
+Snapshot pressure_system(int target, int warmup) {
+  FluidSettings settings;
+  Particles start = still_tank(target, settings);
+  Simulation sim(settings, std::move(start));
+  for (int k = 0; k < warmup; ++k) sim.step(settings.time.dt);
+  // Assemble the next step's system exactly as Simulation::step does (no collisions in still water matter).
+  Particles particles = sim.particles();
+  const Radii& radii = sim.radii();
+  const LatticeConstants& lattice = sim.lattice();
+  CellList cells;
+  NeighbourList neighbours;
+  cells.build(particles.position, radii.largest());
+  neighbours.build(particles.position, cells, radii.largest_short(), radii.largest());
+  compute_number_density(particles, neighbours, radii.number_density);
+  detect_free_surface(particles, neighbours,
+                      {radii.number_density, lattice.n0_number_density, lattice.surface_asymmetry,
+                       settings.free_surface});
+  std::vector<Vec2> velocity_star;
+  const double dt = settings.time.dt;
+  intermediate_velocity(particles, neighbours,
+                        {radii.laplacian, lattice.n0_laplacian, lattice.lambda, settings.kinematic_viscosity,
+                         settings.gravity},
+                        dt, velocity_star);
+  Snapshot s;
+  assemble_pressure_poisson(particles, neighbours, velocity_star, particles.number_density,
+                            {radii.laplacian, lattice.n0_laplacian, lattice.lambda, radii.divergence,
+                             lattice.n0_divergence, lattice.n0_number_density, settings.density, settings.gamma,
+                             settings.compressibility},
+                            dt, s.system);
+  const auto& unknowns = s.system.particle_of_unknown;
+  s.previous.resize(static_cast<Eigen::Index>(unknowns.size()));
+  for (std::size_t k = 0; k < unknowns.size(); ++k) s.previous[static_cast<Eigen::Index>(k)] = particles.pressure[unknowns[k]];
+  return s;
+}
+
+std::vector<int> parse_list(const std::string& text) {
+  std::vector<int> values;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) values.push_back(std::stoi(item));
+  return values;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int steps = 2, warmup = 1;
+  std::vector<int> sizes{20000, 40000, 80000, 160000}, thread_counts{1, 2};
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const bool has_value = a + 1 < argc;
+    if (arg == "--steps" && has_value) steps = std::max(1, std::stoi(argv[++a]));
+    else if (arg == "--warmup" && has_value) warmup = std::max(0, std::stoi(argv[++a]));
+    else if (arg == "--sizes" && has_value) sizes = parse_list(argv[++a]);
+    else if (arg == "--threads" && has_value) thread_counts = parse_list(argv[++a]);
+    else {
+      fmt::print(stderr, "usage: mpsfem-fluid-bench [--steps N] [--warmup N] [--sizes a,b,..] [--threads a,b,..]\n");
+      return 2;
+    }
+  }
+  fmt::print("MPS fluid benchmark: still-water tank, l0 = {} m, dt = 2e-4 s, PPE cg-ic at 1e-8; {} untimed + {} timed "
+             "steps per run.\nTimings are wall clock on whatever machine this runs on: on a shared machine they are "
+             "noisy (rerun, compare only runs of one session).\nmem/particle: peak resident set (VmHWM) above the "
+             "start-up level, divided by the particle count; runs go from small to large, so it is each run's peak.\n\n",
+             kSpacing, warmup, steps);
+  std::fflush(stdout);
+  fmt::print("{:>9} {:>8} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>8} {:>13}\n", "particles", "unknowns",
+             "threads", "ms_neigh", "ms_assem", "ms_solve", "ms_rest", "ms_step", "ppe_iter", "steps/s",
+             "mem_B/particle");
+  const double baseline = peak_resident_bytes();
+  for (int target : sizes)
+    for (int threads : thread_counts) {
+      const RunFigures f = time_run(target, threads, warmup, steps, baseline);
+      fmt::print("{:>9} {:>8} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.1f} {:>8.2f} {:>13.0f}\n",
+                 f.particles, f.unknowns, threads, f.neighbours, f.assembly, f.solve, f.rest, f.total, f.iterations,
+                 1000.0 / f.total, f.peak_bytes_per_particle);
+      std::fflush(stdout);
+    }
+
+  // Solver comparison: one system, each solver at the same relative tolerance, from a cold start (x = 0)
+  // and, for the iterative ones, from the previous step's pressure as in a run.
+  const int target = sizes.size() > 1 ? sizes[1] : sizes.front();
+  const double tolerance = FluidSettings{}.ppe_tolerance;
+  const Snapshot snapshot = pressure_system(target, warmup);
+  fmt::print("\nPPE solvers on one pressure system of the ~{} particle tank ({} unknowns, {} nonzeros), relative "
+             "tolerance {:g}, {} thread(s):\n",
+             target, snapshot.system.matrix.rows(), snapshot.system.matrix.nonZeros(), tolerance,
+             thread_counts.front());
+  omp_set_num_threads(thread_counts.front());
+  fmt::print("{:>10} {:>6} {:>10} {:>11} {:>12}\n", "solver", "start", "ms", "iterations", "residual");
+  for (const std::string& name : pressure_solver_names())
+    for (bool warm : {false, true}) {
+      if (warm && name == "cholmod") continue;
+      auto solver = make_pressure_solver(name, tolerance, 10000);
+      Eigen::VectorXd x = warm ? snapshot.previous : Eigen::VectorXd::Zero(snapshot.previous.size());
+      const auto begin = std::chrono::steady_clock::now();
+      const SolveReport r = solver->solve(snapshot.system.matrix, snapshot.system.rhs, x);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+      fmt::print("{:>10} {:>6} {:>10.2f} {:>11} {:>12.2e}\n", name, warm ? "warm" : "cold", ms, r.iterations,
+                 relative_residual(snapshot.system.matrix, snapshot.system.rhs, x));
+      std::fflush(stdout);
+    }
+  return EXIT_SUCCESS;
+}
