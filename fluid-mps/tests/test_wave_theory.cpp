@@ -21,7 +21,9 @@ struct Row {
 };
 
 std::vector<Row> reference_rows() {
-  std::ifstream in(std::string(MPSFEM_WAVEMAKER_DATA) + "/wavemaker_reference_values.txt");
+  const std::string file = std::string(MPSFEM_WAVEMAKER_DATA) + "/wavemaker_reference_values.txt";
+  std::ifstream in(file);
+  if (!in) ADD_FAILURE() << "cannot read the reference data " << file;
   std::vector<Row> rows;
   std::string line;
   while (std::getline(in, line)) {
