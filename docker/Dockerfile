@@ -1,8 +1,11 @@
 # One image holds the launcher, the coupler and both solvers (the launcher starts them as
 # processes). The packages come from the same list as a host install: ./mpsfem setup.
-#   podman --runtime runc build --network=host --build-arg BASE=localhost/debian:bookworm \
-#       -t mpsfem -f docker/Dockerfile .
-#   podman --runtime runc run --rm --network=host mpsfem run        # the demo
+#   podman --runtime runc build --network=host --ulimit nofile=1024:1024 --ulimit nproc=4096:4096 \
+#       --build-arg BASE=localhost/debian:bookworm -t mpsfem -f docker/Dockerfile .
+#   podman --runtime runc run --rm --network=host --ulimit nofile=1024:1024 --ulimit nproc=4096:4096 \
+#       localhost/mpsfem run                                       # the demo, about 2 s
+# (../shared/notes/containers.md explains the flags; behind a TLS proxy add
+#  --volume /etc/ssl/certs/ca-certificates.crt:/etc/ssl/certs/host-ca.crt:ro --build-arg PIP_CERT=/etc/ssl/certs/host-ca.crt)
 ARG BASE=debian:bookworm-slim
 FROM ${BASE}
 # Where the package registries sit behind a TLS proxy: mount its CA bundle into the build
