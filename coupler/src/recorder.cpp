@@ -41,6 +41,7 @@ Recorder::Recorder(const std::filesystem::path& file, const Settings& s, const I
     : all_(s.recording == Recording::All),
       out_(file),
       structure_advance_tick_(prepared(out_, s, interface, node_of, case_text).series("structure/advance/tick", {}, true)),
+      structure_advance_iter_(out_.series("structure/advance/iter", {}, true)),
       structure_force_(out_.series("structure/advance/force", {interface.nodes.size(), 3})),
       structure_mean_pressure_(out_.series("structure/advance/mean_pressure", {interface.points.size()})),
       structure_result_tick_(out_.series("structure/result/tick", {}, true)),
@@ -54,6 +55,7 @@ Recorder::Recorder(const std::filesystem::path& file, const Settings& s, const I
     fluid_advance_tick_ = &out_.series("fluid/advance/tick", {}, true);
     fluid_advance_window_ = &out_.series("fluid/advance/window", {}, true);
     fluid_advance_substep_ = &out_.series("fluid/advance/substep", {}, true);
+    fluid_advance_iter_ = &out_.series("fluid/advance/iter", {}, true);
     fluid_position_ = &out_.series("fluid/advance/position", {n, 2});
     fluid_velocity_ = &out_.series("fluid/advance/velocity", {n, 2});
     fluid_result_tick_ = &out_.series("fluid/result/tick", {}, true);
@@ -67,6 +69,7 @@ void Recorder::fluid_advance(const protocol::Time& time, const PointMotion& moti
   fluid_advance_tick_->append(time.tick);
   fluid_advance_window_->append(time.window);
   fluid_advance_substep_->append(time.substep);
+  fluid_advance_iter_->append(time.iter);
   fluid_position_->append(flatten(motion.position));
   fluid_velocity_->append(flatten(motion.velocity));
 }
@@ -79,6 +82,7 @@ void Recorder::fluid_result(const protocol::Time& time, const std::vector<double
 
 void Recorder::structure_advance(const protocol::Time& time, const NodalField& force, const std::vector<double>& mean_pressure) {
   structure_advance_tick_.append(time.tick);
+  structure_advance_iter_.append(time.iter);
   structure_force_.append(force.data());
   structure_mean_pressure_.append(mean_pressure);
 }

@@ -28,9 +28,10 @@ class Recorder {
   bool all_;
   io::H5Series out_;
   io::H5Series::Series *fluid_advance_tick_ = nullptr, *fluid_advance_window_ = nullptr, *fluid_advance_substep_ = nullptr,
+                       *fluid_advance_iter_ = nullptr,
                        *fluid_position_ = nullptr, *fluid_velocity_ = nullptr, *fluid_result_tick_ = nullptr,
                        *fluid_pressure_ = nullptr;
-  io::H5Series::Series &structure_advance_tick_, &structure_force_, &structure_mean_pressure_, &structure_result_tick_,
+  io::H5Series::Series &structure_advance_tick_, &structure_advance_iter_, &structure_force_, &structure_mean_pressure_, &structure_result_tick_,
       &structure_displacement_, &structure_velocity_, &structure_acceleration_, &window_tick_, &window_jump_;
 };
 
