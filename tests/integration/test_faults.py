@@ -10,6 +10,7 @@ import signal
 import time
 from pathlib import Path
 
+import h5py
 import numpy as np
 import pytest
 
@@ -61,8 +62,9 @@ def finish(launcher, within: float) -> str:
 
 
 def check_recording(output: Path) -> None:
-    """Every completed window's rows are all there and hold finite numbers."""
-    with open_recording(output) as f:
+    """Every completed window's rows are all there and hold finite numbers. The file opens
+    without SWMR mode too: the launcher cleared the dead writer's flag."""
+    with h5py.File(output / "interface.h5", "r") as f:
         windows = f["windows/tick"].shape[0]
         assert windows >= 2
         assert f["structure/result/displacement"].shape[0] >= windows
