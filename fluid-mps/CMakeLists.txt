@@ -20,6 +20,24 @@ add_library(mpsfem_fluid
 target_include_directories(mpsfem_fluid PUBLIC include)
 target_link_libraries(mpsfem_fluid PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX mpsfem_case PRIVATE cholmod fmt::fmt)
 
+# Optional "cg-amg" pressure solver: hypre's BoomerAMG (Debian: libhypre-dev, which brings Open MPI).
+# Without hypre the library builds as before and the solver is simply not offered.
+option(MPSFEM_HYPRE "Offer the cg-amg pressure solver where hypre and MPI are found" ON)
+if(MPSFEM_HYPRE)
+  find_package(MPI QUIET COMPONENTS C)
+  find_path(HYPRE_INCLUDE_DIR HYPRE_parcsr_ls.h PATH_SUFFIXES hypre)
+  find_library(HYPRE_LIBRARY HYPRE)
+endif()
+if(MPSFEM_HYPRE AND MPI_C_FOUND AND HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY)
+  message(STATUS "fluid-mps: cg-amg pressure solver with hypre (${HYPRE_LIBRARY})")
+  target_sources(mpsfem_fluid PRIVATE src/ppe_hypre.cpp)
+  target_compile_definitions(mpsfem_fluid PUBLIC MPSFEM_HAVE_HYPRE)
+  target_include_directories(mpsfem_fluid SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+  target_link_libraries(mpsfem_fluid PRIVATE ${HYPRE_LIBRARY} MPI::MPI_C)
+else()
+  message(STATUS "fluid-mps: no hypre/MPI found, the cg-amg pressure solver is not built")
+endif()
+
 
 # Fast unit tests of the interaction models (default suite).
 add_executable(test_fluid_operators tests/test_operators.cpp)

@@ -1,11 +1,14 @@
 // mpsfem-fluid-bench (`./mpsfem bench fluid`): still-water tanks of about 20k, 40k, 80k and
 // 160k particles (fluid, wall and dummy), a few MPS steps each on 1 and 2 OpenMP threads:
 // milliseconds per step split into neighbour search, PPE assembly, PPE solve and the rest,
-// PPE iterations, steps/s and the peak resident memory per particle. Then the pressure
-// solvers (CHOLMOD, CG-Jacobi, CG-IC) on one and the same pressure system at equal tolerance.
+// PPE iterations, steps/s and the peak resident memory per particle. Then, on one and the
+// same pressure system: one SpMV, every pressure solver (CG-Jacobi, CG-IC, CHOLMOD, CG-AMG
+// where built) at equal tolerance with set-up time and ms per iteration, and the run's solver
+// against tolerance (pressure difference to its 1e-10 solution).
 //
 // Options: --steps N (timed steps per run, default 2), --warmup N (untimed steps first,
-// default 1), --sizes a,b,... (approximate particle counts), --threads a,b,... (default 1,2).
+// default 1), --sizes a,b,... (approximate particle counts), --threads a,b,... (default 1,2),
+// --solver NAME (the runs' pressure solver, default the library default).
 #include "mpsfem/fluid/free_surface.hpp"
 #include "mpsfem/fluid/number_density.hpp"
 #include "mpsfem/fluid/particle_generation.hpp"
@@ -15,6 +18,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -71,9 +75,10 @@ struct RunFigures {
   double peak_bytes_per_particle = 0;
 };
 
-RunFigures time_run(int target, int threads, int warmup, int steps, double baseline_bytes) {
+RunFigures time_run(int target, int threads, int warmup, int steps, double baseline_bytes, const std::string& solver) {
   omp_set_num_threads(threads);
   FluidSettings settings;
+  settings.ppe_solver = solver;
   Particles particles = still_tank(target, settings);
   RunFigures f;
   f.particles = particles.size();
@@ -148,6 +153,7 @@ std::vector<int> parse_list(const std::string& text) {
 
 int main(int argc, char** argv) {
   int steps = 2, warmup = 1;
+  std::string solver = FluidSettings{}.ppe_solver;
   std::vector<int> sizes{20000, 40000, 80000, 160000}, thread_counts{1, 2};
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -156,16 +162,17 @@ int main(int argc, char** argv) {
     else if (arg == "--warmup" && has_value) warmup = std::max(0, std::stoi(argv[++a]));
     else if (arg == "--sizes" && has_value) sizes = parse_list(argv[++a]);
     else if (arg == "--threads" && has_value) thread_counts = parse_list(argv[++a]);
+    else if (arg == "--solver" && has_value) solver = argv[++a];
     else {
-      fmt::print(stderr, "usage: mpsfem-fluid-bench [--steps N] [--warmup N] [--sizes a,b,..] [--threads a,b,..]\n");
+      fmt::print(stderr, "usage: mpsfem-fluid-bench [--steps N] [--warmup N] [--sizes a,b,..] [--threads a,b,..] [--solver NAME]\n");
       return 2;
     }
   }
-  fmt::print("MPS fluid benchmark: still-water tank, l0 = {} m, dt = 2e-4 s, PPE cg-ic at 1e-8; {} untimed + {} timed "
+  fmt::print("MPS fluid benchmark: still-water tank, l0 = {} m, dt = 2e-4 s, PPE {} at {:g}; {} untimed + {} timed "
              "steps per run.\nTimings are wall clock on whatever machine this runs on: on a shared machine they are "
              "noisy (rerun, compare only runs of one session).\nmem/particle: peak resident set (VmHWM) above the "
              "start-up level, divided by the particle count; runs go from small to large, so it is each run's peak.\n\n",
-             kSpacing, warmup, steps);
+             kSpacing, solver, FluidSettings{}.ppe_tolerance, warmup, steps);
   std::fflush(stdout);
   fmt::print("{:>9} {:>8} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>8} {:>13}\n", "particles", "unknowns",
              "threads", "ms_neigh", "ms_assem", "ms_solve", "ms_rest", "ms_step", "ppe_iter", "steps/s",
@@ -173,7 +180,7 @@ int main(int argc, char** argv) {
   const double baseline = peak_resident_bytes();
   for (int target : sizes)
     for (int threads : thread_counts) {
-      const RunFigures f = time_run(target, threads, warmup, steps, baseline);
+      const RunFigures f = time_run(target, threads, warmup, steps, baseline, solver);
       fmt::print("{:>9} {:>8} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.1f} {:>8.2f} {:>13.0f}\n",
                  f.particles, f.unknowns, threads, f.neighbours, f.assembly, f.solve, f.rest, f.total, f.iterations,
                  1000.0 / f.total, f.peak_bytes_per_particle);
@@ -190,18 +197,46 @@ int main(int argc, char** argv) {
              target, snapshot.system.matrix.rows(), snapshot.system.matrix.nonZeros(), tolerance,
              thread_counts.front());
   omp_set_num_threads(thread_counts.front());
-  fmt::print("{:>10} {:>6} {:>10} {:>11} {:>12}\n", "solver", "start", "ms", "iterations", "residual");
+  const SparseMatrix& a = snapshot.system.matrix;
+  const Eigen::VectorXd& b = snapshot.system.rhs;
+  {
+    Eigen::VectorXd y(a.rows());
+    const int repeats = 20;
+    const auto begin = std::chrono::steady_clock::now();
+    for (int k = 0; k < repeats; ++k) y.noalias() = a * snapshot.previous;
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+    fmt::print("row-major CSR, {:.1f} nonzeros per row; one SpMV {:.3f} ms\n",
+               static_cast<double>(a.nonZeros()) / static_cast<double>(a.rows()), ms / repeats);
+  }
+  fmt::print("{:>10} {:>6} {:>10} {:>10} {:>11} {:>12} {:>12}\n", "solver", "start", "ms", "ms_setup", "iterations",
+             "ms/iter", "residual");
   for (const std::string& name : pressure_solver_names())
     for (bool warm : {false, true}) {
       if (warm && name == "cholmod") continue;
-      auto solver = make_pressure_solver(name, tolerance, 10000);
+      auto pressure_solver = make_pressure_solver(name, tolerance, 10000);
       Eigen::VectorXd x = warm ? snapshot.previous : Eigen::VectorXd::Zero(snapshot.previous.size());
       const auto begin = std::chrono::steady_clock::now();
-      const SolveReport r = solver->solve(snapshot.system.matrix, snapshot.system.rhs, x);
+      const SolveReport r = pressure_solver->solve(a, b, x);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
-      fmt::print("{:>10} {:>6} {:>10.2f} {:>11} {:>12.2e}\n", name, warm ? "warm" : "cold", ms, r.iterations,
-                 relative_residual(snapshot.system.matrix, snapshot.system.rhs, x));
+      fmt::print("{:>10} {:>6} {:>10.2f} {:>10.2f} {:>11} {:>12.3f} {:>12.2e}\n", name, warm ? "warm" : "cold", ms,
+                 r.ms_setup, r.iterations, (ms - r.ms_setup) / std::max(1, r.iterations), relative_residual(a, b, x));
       std::fflush(stdout);
     }
+
+  // Tolerance against pressure accuracy: the run's solver, warm started, against its own 1e-10 solution.
+  fmt::print("\n{} (warm start) against tolerance; dp: max |p - p(1e-10)| / max |p(1e-10)|\n", solver);
+  fmt::print("{:>10} {:>10} {:>11} {:>12}\n", "tolerance", "ms", "iterations", "dp");
+  Eigen::VectorXd reference = snapshot.previous;
+  make_pressure_solver(solver, 1e-10, 10000)->solve(a, b, reference);
+  for (double tol : {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-10}) {
+    Eigen::VectorXd x = snapshot.previous;
+    auto pressure_solver = make_pressure_solver(solver, tol, 10000);
+    const auto begin = std::chrono::steady_clock::now();
+    const SolveReport r = pressure_solver->solve(a, b, x);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+    fmt::print("{:>10.0e} {:>10.2f} {:>11} {:>12.2e}\n", tol, ms, r.iterations,
+               (x - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff());
+    std::fflush(stdout);
+  }
   return EXIT_SUCCESS;
 }

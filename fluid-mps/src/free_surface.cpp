@@ -19,7 +19,8 @@ void detect_free_surface(Particles& particles, const NeighbourList& neighbours, 
     // (submerged ones have n = n0). Left as an unknown, its low n gives it a strong suction.
     const double alone = particles.kind[i] == Kind::Wall ? model.thresholds.density : model.thresholds.density_alone;
     bool surface = ratio < alone;
-    if (!surface && ratio < model.thresholds.density) {
+    if (!surface && model.thresholds.either && ratio < model.thresholds.density) surface = true;
+    if (!surface && (model.thresholds.either || ratio < model.thresholds.density)) {
       Vec2 f = Vec2::Zero();
       const Vec2& ri = particles.position[i];
       neighbours.for_each(i, model.re, [&](int j, double r) {

@@ -3,6 +3,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
+#include <chrono>
 #include <stdexcept>
 
 namespace mpsfem::fluid {
@@ -13,6 +14,10 @@ double relative_residual(const SparseMatrix& a, const Eigen::VectorXd& b, const 
 }
 
 namespace {
+
+double ms_since(std::chrono::steady_clock::time_point begin) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+}
 
 // Lower|Upper with a row-major matrix lets Eigen run the products on all OpenMP threads.
 template <class Preconditioner>
@@ -28,9 +33,11 @@ class ConjugateGradientSolver final : public PressureSolver {
       x.setZero();
       return {};
     }
+    const auto begin = std::chrono::steady_clock::now();
     cg_.compute(a);
+    const double ms_setup = ms_since(begin);
     x = cg_.solveWithGuess(b, x);
-    return {static_cast<int>(cg_.iterations()), cg_.error()};
+    return {static_cast<int>(cg_.iterations()), cg_.error(), ms_setup};
   }
 
  private:
@@ -45,10 +52,12 @@ class CholmodSolver final : public PressureSolver {
     // CHOLMOD wants compressed columns; the matrix is symmetric, so its CSR arrays already are.
     const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, int>> columns(
         a.rows(), a.cols(), a.nonZeros(), a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr());
+    const auto begin = std::chrono::steady_clock::now();
     llt_.compute(columns);  // the pattern changes every step: analyse and factorise anew
+    const double ms_setup = ms_since(begin);
     if (llt_.info() != Eigen::Success) throw std::runtime_error("CHOLMOD: the pressure matrix is not positive definite");
     x = llt_.solve(b);
-    return {1, relative_residual(a, b, x)};
+    return {1, relative_residual(a, b, x), ms_setup};
   }
 
  private:
@@ -58,8 +67,20 @@ class CholmodSolver final : public PressureSolver {
 }  // namespace
 
 const std::vector<std::string>& pressure_solver_names() {
-  static const std::vector<std::string> names{"cg-ic", "cg-jacobi", "cholmod"};
+#ifdef MPSFEM_HAVE_HYPRE
+  static const std::vector<std::string> names{"cg-jacobi", "cg-ic", "cholmod", "cg-amg"};
+#else
+  static const std::vector<std::string> names{"cg-jacobi", "cg-ic", "cholmod"};
+#endif
   return names;
+}
+
+const char* default_pressure_solver() {
+#ifdef MPSFEM_HAVE_HYPRE
+  return "cg-amg";
+#else
+  return "cg-jacobi";
+#endif
 }
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance, int max_iterations) {
@@ -70,6 +91,9 @@ std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, do
     return std::make_unique<ConjugateGradientSolver<Eigen::DiagonalPreconditioner<double>>>("cg-jacobi", tolerance,
                                                                                             max_iterations);
   if (name == "cholmod") return std::make_unique<CholmodSolver>();
+#ifdef MPSFEM_HAVE_HYPRE
+  if (name == "cg-amg") return make_hypre_amg_solver(tolerance, max_iterations);
+#endif
   throw std::invalid_argument("unknown pressure solver \"" + name + "\"");
 }
 

@@ -22,12 +22,25 @@ void correct_velocity_and_move(Particles& particles, const NeighbourList& neighb
       sign = -1.0;
     }
     Vec2 sum = Vec2::Zero();
+    Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
     neighbours.for_each(i, model.re, [&](int j, double r) {
-      if (r > 0.0)
-        sum += (std::max(particles.pressure[j], 0.0) + sign * pi) / (r * r) * kernel_weight(r, model.re) *
-               (particles.position[j] - ri);
+      if (r > 0.0) {
+        const Vec2 rij = particles.position[j] - ri;
+        const double w = kernel_weight(r, model.re) / (r * r);
+        sum += (std::max(particles.pressure[j], 0.0) + sign * pi) * w * rij;
+        moment += w * rij * rij.transpose();
+      }
     });
-    gradient[i] = scale * sum;
+    const bool correct = model.correction == GradientCorrection::All ||
+                         (model.correction == GradientCorrection::Surface && particles.free_surface[i]);
+    // The moment matrix is n0/d I on the full lattice; an ill-conditioned one (a particle nearly alone)
+    // keeps the plain form.
+    const double full = 1.0 / scale;
+    const double det = moment(0, 0) * moment(1, 1) - moment(0, 1) * moment(1, 0);
+    if (correct && det > 0.01 * full * full)
+      gradient[i] = Vec2(moment(1, 1) * sum.x() - moment(0, 1) * sum.y(), moment(0, 0) * sum.y() - moment(1, 0) * sum.x()) / det;
+    else
+      gradient[i] = scale * sum;
   }
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {

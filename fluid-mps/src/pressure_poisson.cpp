@@ -81,7 +81,16 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
                         kernel_weight(r, model.re_divergence);
       });
       divergence *= divergence_scale;
-      const double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;
+      double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;
+      if (model.density_region == DensitySourceRegion::Compressed) {
+        compression = std::max(compression, 0.0);
+      } else if (model.density_region == DensitySourceRegion::Interior) {
+        bool near_surface = false;
+        neighbours.for_each(i, model.re_number_density, [&](int j, double) {
+          near_surface = near_surface || (particles.kind[j] != Kind::Dummy && particles.free_surface[j]);
+        });
+        if (near_surface) compression = 0.0;
+      }
       // Negated eq. 8 (the matrix holds -<lap>).
       // The compressibility term is kappa rho/dt^2 (p^{k+1} - p^k): with p^k on the right-hand side it keeps the
       // matrix SPD without biasing a steady pressure (a bare diagonal shift screens the pressure over a length

@@ -25,7 +25,21 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
   s.gradient_form = fluid.text_or("pressure_gradient", s.gradient_form == GradientForm::Sum ? "sum" : "minimum",
                                   {"sum", "minimum"}) == "sum" ? GradientForm::Sum
                                                                                           : GradientForm::Minimum;
+  {
+    const std::string correction = fluid.text_or("gradient_correction", "none", {"none", "surface", "all"});
+    s.gradient_correction = correction == "none"      ? GradientCorrection::None
+                            : correction == "surface" ? GradientCorrection::Surface
+                                                      : GradientCorrection::All;
+  }
   s.predicted_density = fluid.text_or("density_source", "current", {"current", "predicted"}) == "predicted";
+  {
+    const char* names[] = {"all", "compressed", "interior"};
+    const std::string region = fluid.text_or("density_source_region", names[static_cast<int>(s.density_source_region)],
+                                             {"all", "compressed", "interior"});
+    s.density_source_region = region == "all" ? DensitySourceRegion::All
+                              : region == "compressed" ? DensitySourceRegion::Compressed
+                                                       : DensitySourceRegion::Interior;
+  }
   s.compressibility = fluid.number_or("compressibility", s.compressibility, Bounds::non_negative());
   scene.output_every = static_cast<int>(fluid.integer_or("output_every", scene.output_every, Bounds::at_least(1)));
   s.collision_distance = fluid.number_or("collision_distance", s.collision_distance, Bounds::between(0.0, 1.0));
@@ -54,6 +68,7 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
     f.asymmetry = surface->number_or("asymmetry", f.asymmetry, Bounds::positive());
     f.density = surface->number_or("density", f.density, Bounds::between(0.0, 1.0));
     f.density_alone = surface->number_or("density_alone", f.density_alone, Bounds::between(0.0, f.density));
+    f.either = surface->text_or("combine", f.either ? "or" : "and", {"and", "or"}) == "or";
     surface->finish();
   }
   if (auto ppe = fluid.optional_table("ppe")) {

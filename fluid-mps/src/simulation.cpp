@@ -71,7 +71,7 @@ StepReport Simulation::step(double dt) {
   assemble_pressure_poisson(particles_, neighbours_, velocity_star_, source_density_,
                             {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, radii_.divergence,
                              lattice_.n0_divergence, lattice_.n0_number_density, settings_.density, settings_.gamma,
-                             settings_.compressibility},
+                             settings_.compressibility, settings_.density_source_region, radii_.number_density},
                             dt, poisson_);
   const auto& unknowns = poisson_.particle_of_unknown;
   report.unknowns = static_cast<int>(unknowns.size());
@@ -87,7 +87,8 @@ StepReport Simulation::step(double dt) {
     if (poisson_.unknown_of_particle[i] < 0) particles_.pressure[i] = 0.0;
   for (int k = 0; k < report.unknowns; ++k) particles_.pressure[unknowns[k]] = pressure_unknowns_[k];
   interpolate_dummy_pressure(particles_, neighbours_, {radii_.number_density, settings_.density, settings_.gravity});
-  correct_velocity_and_move(particles_, neighbours_, {radii_.gradient, lattice_.n0_gradient, settings_.density, settings_.gradient_form},
+  correct_velocity_and_move(particles_, neighbours_, {radii_.gradient, lattice_.n0_gradient, settings_.density, settings_.gradient_form,
+                                                                  settings_.gradient_correction},
                             velocity_star_, dt);
   // Body particles move with their prescribed velocity (zero for fixed walls).
   for (std::size_t i = 0; i < particles_.size(); ++i)

@@ -10,6 +10,8 @@ struct FreeSurfaceThresholds {
   double asymmetry = 0.9;      // alpha: |F| > alpha |F|0 marks a surface particle ...
   double density = 0.97;       // ... when also n < beta n0 (beta = density)
   double density_alone = 0.8;  // n below this fraction of n0 is a surface particle whatever F says
+  // false: n < beta n0 AND |F| > alpha |F|0; true: n < beta n0 OR |F| > alpha |F|0 (see CASE.md).
+  bool either = false;
 };
 
 struct FreeSurfaceModel {

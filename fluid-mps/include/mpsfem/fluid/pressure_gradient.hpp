@@ -10,11 +10,17 @@ namespace mpsfem::fluid {
 // p_min,i the smallest pressure among i and its gradient neighbours.
 enum class GradientForm { Sum, Minimum };
 
+// Where the gradient is divided by the particle's own moment matrix C_i = sum_j w_ij r_ij r_ij^T / r_ij^2
+// instead of n0/d (exact for a linear pressure on a truncated neighbourhood; see CASE.md):
+// nowhere (the paper), only at free-surface particles, or at every fluid particle.
+enum class GradientCorrection { None, Surface, All };
+
 struct PressureGradientModel {
   double re;
   double n0;
   double density;
   GradientForm form = GradientForm::Sum;
+  GradientCorrection correction = GradientCorrection::None;
 };
 
 // For fluid particles: v = v* - dt/rho <grad p>, r += dt v. Negative pressures count as

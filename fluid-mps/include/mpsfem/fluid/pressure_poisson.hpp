@@ -15,6 +15,10 @@ namespace mpsfem::fluid {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
+// Where the number-density source of eq. 8 acts (see CASE.md): everywhere (the paper); only where
+// n > n0 (it pushes, never pulls); only at unknowns with no free-surface particle within re of the number density.
+enum class DensitySourceRegion { All, Compressed, Interior };
+
 struct PoissonModel {
   double re_laplacian;
   double n0_laplacian;
@@ -25,6 +29,8 @@ struct PoissonModel {
   double density;          // rho, kg/m^3
   double gamma;            // weight of the number-density source
   double compressibility;  // kappa, 1/Pa
+  DensitySourceRegion density_region = DensitySourceRegion::All;
+  double re_number_density = 0.0;  // for DensitySourceRegion::Interior
 };
 
 struct PoissonSystem {

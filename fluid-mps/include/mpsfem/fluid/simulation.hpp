@@ -26,13 +26,15 @@ struct FluidSettings {
   double radius_number_density = 2.1, radius_gradient = 2.1, radius_divergence = 2.1, radius_laplacian = 4.0;
   double gamma = 0.01;
   GradientForm gradient_form = GradientForm::Minimum;  // see CASE.md: the paper's Sum form is unstable here
+  GradientCorrection gradient_correction = GradientCorrection::None;  // see CASE.md
   // n of the number-density source: false: n^k (paper eq. 8); true: n* at x* = x^k + dt V*.
   bool predicted_density = false;
   double compressibility = 1e-12;  // 1/Pa
+  DensitySourceRegion density_source_region = DensitySourceRegion::All;  // see CASE.md
   FreeSurfaceThresholds free_surface;
   double collision_distance = 0.5;  // in spacings; 0: no collision model (not in the paper; see CASE.md)
   double collision_restitution = 0.2;
-  std::string ppe_solver = "cg-ic";
+  std::string ppe_solver = default_pressure_solver();  // see ppe_solvers.hpp and CASE.md
   double ppe_tolerance = 1e-8;
   int ppe_max_iterations = 2000;
   int reorder_every = 20;  // steps between reorderings of the particles by cell
