@@ -66,30 +66,29 @@ const std::string& Reader::text(const std::string& key) const {
   return v.as<std::string>();
 }
 
-std::vector<std::string> Reader::texts(const std::string& key) const {
-  const Value& v = get(key, "a list of strings");
-  if (!v.is<List>()) throw ProtocolError(field(key), std::string("expected a list of strings, got ") + v.kind());
-  std::vector<std::string> out;
+namespace {
+
+// A list whose items all hold a T; `what` names one item ("a string") for the errors.
+template <class T>
+std::vector<T> list_of(const Value& v, const std::string& field, const char* what) {
+  if (!v.is<List>()) throw ProtocolError(field, std::string("expected a list of values, each ") + what + ", got " + v.kind());
+  std::vector<T> out;
   for (std::size_t i = 0; i < v.as<List>().size(); ++i) {
     const Value& item = v.as<List>()[i];
-    if (!item.is<std::string>())
-      throw ProtocolError(field(key) + "[" + std::to_string(i) + "]", std::string("expected a string, got ") + item.kind());
-    out.push_back(item.as<std::string>());
+    if (!item.is<T>()) throw ProtocolError(field + "[" + std::to_string(i) + "]", std::string("expected ") + what + ", got " + item.kind());
+    out.push_back(item.as<T>());
   }
   return out;
 }
 
+}  // namespace
+
+std::vector<std::string> Reader::texts(const std::string& key) const {
+  return list_of<std::string>(get(key, "a list of strings"), field(key), "a string");
+}
+
 std::vector<std::int64_t> Reader::integers(const std::string& key) const {
-  const Value& v = get(key, "a list of integers");
-  if (!v.is<List>()) throw ProtocolError(field(key), std::string("expected a list of integers, got ") + v.kind());
-  std::vector<std::int64_t> out;
-  for (std::size_t i = 0; i < v.as<List>().size(); ++i) {
-    const Value& item = v.as<List>()[i];
-    if (!item.is<std::int64_t>())
-      throw ProtocolError(field(key) + "[" + std::to_string(i) + "]", std::string("expected an integer, got ") + item.kind());
-    out.push_back(item.as<std::int64_t>());
-  }
-  return out;
+  return list_of<std::int64_t>(get(key, "a list of integers"), field(key), "an integer");
 }
 
 const FloatArray& Reader::array(const std::string& key, const std::vector<std::int64_t>& shape) const {
