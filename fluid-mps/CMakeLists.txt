@@ -22,6 +22,11 @@ add_library(mpsfem_fluid
   src/wavemaker.cpp
   src/sponge.cpp)
 target_include_directories(mpsfem_fluid PUBLIC include)
+# The pressure solvers' sparse matrix-vector products: with the sums allowed to be reordered the compiler keeps
+# several partial sums per row instead of one chain of dependent additions (a chain costs one add latency per
+# matrix entry: measured on the 80k-particle benchmark, the solve took 20-25% longer with it).
+set_source_files_properties(src/ppe_solvers.cpp src/ppe_hypre.cpp PROPERTIES
+  COMPILE_OPTIONS "-fassociative-math;-fno-signed-zeros;-fno-trapping-math")
 target_link_libraries(mpsfem_fluid PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX mpsfem_case PRIVATE cholmod fmt::fmt)
 
 # Optional "cg-amg" pressure solver: hypre's BoomerAMG (Debian: libhypre-dev, which brings Open MPI).
@@ -55,6 +60,8 @@ endfunction()
 
 # Fast unit tests of the interaction models (default suite).
 fluid_test(operators fluid)
+# The neighbour list against a brute-force search (default suite).
+fluid_test(neighbours fluid)
 # The offset-free gradient and what stabilises it: pair stabilisation, particle shifting (default suite).
 fluid_test(stabilization fluid)
 

@@ -130,7 +130,7 @@ Snapshot pressure_system(int target, int warmup) {
   const LatticeConstants& lattice = sim.lattice();
   CellList cells;
   NeighbourList neighbours;
-  cells.build(particles.position, radii.largest());
+  cells.build(particles.position, search_cell_size(radii.largest()));
   neighbours.build(particles.position, cells, radii.largest_short(), radii.largest());
   compute_number_density(particles, neighbours, radii.number_density);
   detect_free_surface(particles, neighbours,

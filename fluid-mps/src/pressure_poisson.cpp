@@ -3,7 +3,6 @@
 #include "mpsfem/fluid/kernel.hpp"
 
 #include <algorithm>
-#include <utility>
 
 namespace mpsfem::fluid {
 
@@ -50,58 +49,56 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
   const double velocity_source = (1.0 - model.gamma) * model.density / dt;
   const double density_source = model.gamma * model.density / (dt * dt);
 
-#pragma omp parallel
-  {
-    std::vector<std::pair<int, double>> entries;
-#pragma omp for schedule(static)
-    for (int row = 0; row < unknowns; ++row) {
-      const int i = system.particle_of_unknown[row];
-      entries.clear();
-      double diagonal = diagonal_shift, dirichlet = 0.0;
-      neighbours.for_each(i, model.re_laplacian, [&](int j, double r) {
-        // Dummies are never part of the Poisson stencil, nor are dry walls (particles.hpp).
-        if (particles.kind[j] == Kind::Dummy || is_dry_wall(particles.free_surface, j)) return;
-        const double w = laplacian_scale * kernel_weight(r, model.re_laplacian);
-        diagonal += w;
-        if (unknown_of[j] >= 0)
-          entries.emplace_back(unknown_of[j], -w);
-        else
-          dirichlet += w * particles.pressure[j];  // the surface value assign_surface_pressure set
-      });
-      entries.emplace_back(row, diagonal);
-      std::sort(entries.begin(), entries.end());  // Eigen needs sorted inner indices
-      int k = row_start[row];
-      for (const auto& [column, value] : entries) {
-        a.innerIndexPtr()[k] = column;
-        a.valuePtr()[k] = value;
-        ++k;
+#pragma omp parallel for schedule(static)
+  for (int row = 0; row < unknowns; ++row) {
+    const int i = system.particle_of_unknown[row];
+    // Neighbours come in increasing index, and unknowns are numbered in particle order, so the columns come
+    // sorted as Eigen needs them: the diagonal goes in where the first neighbour beyond i would.
+    int* column = a.innerIndexPtr();
+    double* value = a.valuePtr();
+    int k = row_start[row], diagonal_slot = -1;
+    double diagonal = diagonal_shift, dirichlet = 0.0;
+    neighbours.for_each_in_index_order(i, model.re_laplacian, [&](int j, double r) {
+      // Dummies are never part of the Poisson stencil, nor are dry walls (particles.hpp).
+      if (particles.kind[j] == Kind::Dummy || is_dry_wall(particles.free_surface, j)) return;
+      const double w = laplacian_scale * kernel_weight(r, model.re_laplacian);
+      diagonal += w;
+      if (unknown_of[j] < 0) {
+        dirichlet += w * particles.pressure[j];  // the surface value assign_surface_pressure set
+        return;
       }
+      if (diagonal_slot < 0 && j > i) diagonal_slot = k++;
+      column[k] = unknown_of[j];
+      value[k++] = -w;
+    });
+    if (diagonal_slot < 0) diagonal_slot = k;
+    column[diagonal_slot] = row;
+    value[diagonal_slot] = diagonal;
 
-      double divergence = 0.0;
-      const Vec2& ri = particles.position[i];
-      neighbours.for_each(i, model.re_divergence, [&](int j, double r) {
-        if (r > 0.0)
-          divergence += (velocity_star[j] - velocity_star[i]).dot(particles.position[j] - ri) / (r * r) *
-                        kernel_weight(r, model.re_divergence);
+    double divergence = 0.0;
+    const Vec2& ri = particles.position[i];
+    neighbours.for_each(i, model.re_divergence, [&](int j, double r) {
+      if (r > 0.0)
+        divergence += (velocity_star[j] - velocity_star[i]).dot(particles.position[j] - ri) / (r * r) *
+                      kernel_weight(r, model.re_divergence);
+    });
+    divergence *= divergence_scale;
+    double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;
+    if (model.density_region == DensitySourceRegion::Compressed) {
+      compression = std::max(compression, 0.0);
+    } else if (model.density_region == DensitySourceRegion::Interior) {
+      bool near_surface = false;
+      neighbours.for_each(i, model.re_number_density, [&](int j, double) {
+        near_surface = near_surface || (particles.kind[j] != Kind::Dummy && particles.free_surface[j]);
       });
-      divergence *= divergence_scale;
-      double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;
-      if (model.density_region == DensitySourceRegion::Compressed) {
-        compression = std::max(compression, 0.0);
-      } else if (model.density_region == DensitySourceRegion::Interior) {
-        bool near_surface = false;
-        neighbours.for_each(i, model.re_number_density, [&](int j, double) {
-          near_surface = near_surface || (particles.kind[j] != Kind::Dummy && particles.free_surface[j]);
-        });
-        if (near_surface) compression = 0.0;
-      }
-      // Negated eq. 8 (the matrix holds -<lap>).
-      // The compressibility term is kappa rho/dt^2 (p^{k+1} - p^k): with p^k on the right-hand side it keeps the
-      // matrix SPD without biasing a steady pressure (a bare diagonal shift screens the pressure over a length
-      // dt / sqrt(kappa rho), 0.4 m for kappa = 1e-9 and dt = 4e-4 s: half the hydrostatic pressure was missing).
-      system.rhs[row] = -velocity_source * divergence + density_source * compression +
-                        diagonal_shift * std::max(particles.pressure[i], 0.0) + dirichlet;
+      if (near_surface) compression = 0.0;
     }
+    // Negated eq. 8 (the matrix holds -<lap>).
+    // The compressibility term is kappa rho/dt^2 (p^{k+1} - p^k): with p^k on the right-hand side it keeps the
+    // matrix SPD without biasing a steady pressure (a bare diagonal shift screens the pressure over a length
+    // dt / sqrt(kappa rho), 0.4 m for kappa = 1e-9 and dt = 4e-4 s: half the hydrostatic pressure was missing).
+    system.rhs[row] = -velocity_source * divergence + density_source * compression +
+                      diagonal_shift * std::max(particles.pressure[i], 0.0) + dirichlet;
   }
 }
 

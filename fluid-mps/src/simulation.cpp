@@ -39,11 +39,11 @@ Simulation::Simulation(const FluidSettings& settings, Particles particles, doubl
 
 void Simulation::find_neighbours() {
   const auto& positions = particles_.position;
-  cells_.build(positions, radii_.largest());
+  cells_.build(positions, search_cell_size(radii_.largest()));
   if (settings_.reorder_every > 0 && steps_ % settings_.reorder_every == 0) {
     // Neighbours in memory stay neighbours in space: fewer cache misses in every loop.
     particles_.permute(cells_.order());
-    cells_.build(positions, radii_.largest());
+    cells_.build(positions, search_cell_size(radii_.largest()));
   }
   neighbours_.build(positions, cells_, radii_.largest_short(), radii_.largest());
 }

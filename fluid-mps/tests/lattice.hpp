@@ -17,7 +17,7 @@ struct Lattice {
       : half_width(half_width_in_spacings) {
     for (int j = -half_width; j <= half_width; ++j)
       for (int i = -half_width; i <= half_width; ++i) particles.add({i * spacing, j * spacing}, Kind::Fluid);
-    cells.build(particles.position, far_radius);
+    cells.build(particles.position, search_cell_size(far_radius));
     neighbours.build(particles.position, cells, near_radius, far_radius);
   }
   int centre_index() const {
