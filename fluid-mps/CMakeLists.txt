@@ -65,8 +65,8 @@ fluid_test(neighbours fluid)
 # The offset-free gradient and what stabilises it: pair stabilisation, particle shifting (default suite).
 fluid_test(stabilization fluid)
 
-# Hydrostatic tank: 7500 steps, about 1 min alone on one core (several under load): validation.
-fluid_test(hydrostatic validation)
+# Hydrostatic tank with the stabilised scheme: 7500 steps, about 36 s alone on one core (default suite).
+fluid_test(hydrostatic fluid)
 
 # The executable's outputs, restart and protocol participant, as a library its tests link too.
 add_library(mpsfem_fluid_app app/fluid_output.cpp app/coupled_fluid.cpp app/restart.cpp)

@@ -24,6 +24,18 @@ void for_each_lattice_neighbour(double spacing, double re, bool half_plane, Fn&&
     }
 }
 
+// |F| of eq. 9 over radius re (scaled by d / n0) for a particle on a flat surface of the half lattice: with the
+// neighbours below, F points up.
+double flat_surface_asymmetry(double spacing, double re, double n0) {
+  double fx = 0.0, fy = 0.0;
+  for_each_lattice_neighbour(spacing, re, true, [&](double dx, double dy, double r) {
+    const double w = kernel_weight(r, re);
+    fx -= dx / r * w;
+    fy -= dy / r * w;
+  });
+  return kDimensions / n0 * std::hypot(fx, fy);
+}
+
 }  // namespace
 
 double lattice_number_density(double spacing, double re) {
@@ -44,14 +56,8 @@ LatticeConstants lattice_constants(double spacing, const Radii& radii) {
                              [&](double, double, double r) { weighted_r2 += r * r * kernel_weight(r, radii.laplacian); });
   c.lambda = weighted_r2 / c.n0_laplacian;
 
-  // eq. 9 sums (r_i - r_j)/|r_i - r_j| W; with the neighbours below, F points up.
-  double fx = 0.0, fy = 0.0;
-  for_each_lattice_neighbour(spacing, radii.number_density, true, [&](double dx, double dy, double r) {
-    const double w = kernel_weight(r, radii.number_density);
-    fx -= dx / r * w;
-    fy -= dy / r * w;
-  });
-  c.surface_asymmetry = kDimensions / c.n0_number_density * std::hypot(fx, fy);
+  c.surface_asymmetry = flat_surface_asymmetry(spacing, radii.number_density, c.n0_number_density);
+  c.surface_asymmetry_laplacian = flat_surface_asymmetry(spacing, radii.laplacian, c.n0_laplacian);
   return c;
 }
 

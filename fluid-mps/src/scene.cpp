@@ -77,6 +77,7 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
     f.density = surface->number_or("density", f.density, Bounds::between(0.0, 1.0));
     f.density_alone = surface->number_or("density_alone", f.density_alone, Bounds::between(0.0, f.density));
     f.either = surface->text_or("combine", f.either ? "or" : "and", {"and", "or"}) == "or";
+    f.void_asymmetry = surface->number_or("void_asymmetry", f.void_asymmetry, Bounds::between(0.0, 1.0));
     surface->finish();
   }
   if (auto ppe = fluid.optional_table("ppe")) {

@@ -58,7 +58,8 @@ StepReport Simulation::step(double dt) {
   compute_number_density(particles_, neighbours_, radii_.number_density);
   detect_free_surface(particles_, neighbours_,
                       {radii_.number_density, lattice_.n0_number_density, lattice_.surface_asymmetry,
-                       settings_.free_surface});
+                       settings_.free_surface, radii_.laplacian, lattice_.n0_laplacian,
+                       lattice_.surface_asymmetry_laplacian});
   assign_surface_pressure(particles_, neighbours_,
                           {settings_.density * settings_.gravity.norm() * settings_.surface_pressure_depth * settings_.spacing,
                            -settings_.gravity.normalized(), settings_.spacing});

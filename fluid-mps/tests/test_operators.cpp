@@ -101,5 +101,37 @@ TEST(FreeSurface, TopRowOfBlockDetectedInteriorNot) {
   EXPECT_EQ(edge_missed, 0);
 }
 
+// A sparse patch deep inside (the centre's four nearest neighbours pushed out by 0.1 l0: n = 0.88 n0, F = 0) is
+// marked by the number density alone, but not once the void check asks for asymmetry over the Laplacian radius;
+// the block's edges stay marked either way.
+TEST(FreeSurface, VoidCheckKeepsASparsePatchInsideTheWater) {
+  testing::Lattice lattice(kSpacing, 8, 2.1 * kSpacing, 4.0 * kSpacing);
+  const int side = 2 * lattice.half_width + 1, centre = lattice.centre_index();
+  for (int k : {centre - 1, centre + 1, centre - side, centre + side})
+    lattice.particles.position[k] += 0.1 * (lattice.particles.position[k] - lattice.particles.position[centre]);
+  CellList cells;
+  NeighbourList neighbours;
+  cells.build(lattice.particles.position, search_cell_size(4.0 * kSpacing));
+  neighbours.build(lattice.particles.position, cells, 2.1 * kSpacing, 4.0 * kSpacing);
+  const LatticeConstants c = lattice_constants(kSpacing, Radii::in_spacings(kSpacing));
+  compute_number_density(lattice.particles, neighbours, 2.1 * kSpacing);
+  const double ratio = lattice.particles.number_density[centre] / c.n0_number_density;
+  ASSERT_GT(ratio, 0.8);
+  ASSERT_LT(ratio, 0.97);
+  for (double void_asymmetry : {0.0, 0.2}) {
+    FreeSurfaceThresholds thresholds;
+    thresholds.void_asymmetry = void_asymmetry;
+    detect_free_surface(lattice.particles, neighbours,
+                        {2.1 * kSpacing, c.n0_number_density, c.surface_asymmetry, thresholds, 4.0 * kSpacing,
+                         c.n0_laplacian, c.surface_asymmetry_laplacian});
+    EXPECT_EQ(lattice.particles.free_surface[centre], void_asymmetry == 0.0 ? 1 : 0) << void_asymmetry;
+    int edge_missed = 0;
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i)
+        edge_missed += (i == 0 || j == 0 || i == side - 1 || j == side - 1) && !lattice.particles.free_surface[j * side + i];
+    EXPECT_EQ(edge_missed, 0) << void_asymmetry;
+  }
+}
+
 }  // namespace
 }  // namespace mpsfem::fluid

@@ -14,6 +14,11 @@ struct FreeSurfaceThresholds {
   // particle pressed a little into the row below (n > density_alone n0, |F| < alpha |F|0) turns into an unknown whose
   // low n gives it a suction of several kPa from the density source; OR keeps it on the surface (see CASE.md).
   bool either = true;
+  // > 0: with `either`, a particle that only its number density would mark (density_alone n0 <= n < beta n0 and
+  // |F| <= alpha |F|0) is a surface particle only where F over the Laplacian radius also exceeds this fraction of
+  // its flat-surface value, i.e. where there is a void within reach, not just a sparse patch inside the water.
+  // 0 (default): the number density alone decides, as the paper's test does.
+  double void_asymmetry = 0.0;
 };
 
 struct FreeSurfaceModel {
@@ -21,6 +26,9 @@ struct FreeSurfaceModel {
   double n0;                  // lattice number density for re
   double asymmetry0;          // |F|0
   FreeSurfaceThresholds thresholds;
+  double re_wide = 0.0;          // the Laplacian radius, for thresholds.void_asymmetry
+  double n0_wide = 0.0;          // its lattice number density
+  double asymmetry0_wide = 0.0;  // its |F|0
 };
 
 // Sets particles.free_surface for fluid and wall particles (never for dummies, which are

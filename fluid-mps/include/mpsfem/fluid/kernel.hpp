@@ -34,6 +34,7 @@ struct LatticeConstants {
   double n0_laplacian;
   double lambda;             // eq. 6 with the Laplacian radius
   double surface_asymmetry;  // |F|0 of eq. 9: a particle on a flat surface of the half lattice
+  double surface_asymmetry_laplacian;  // the same over the Laplacian radius (its n0)
 };
 
 // n0 of eq. 7 on the full lattice for radius re.
