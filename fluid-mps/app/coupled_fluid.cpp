@@ -3,6 +3,7 @@
 #include "restart.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 namespace mpsfem::fluid {
@@ -96,7 +97,11 @@ Map CoupledFluid::advance(const protocol::Message& message) {
   // The structure particles move as walls with the commanded velocity during the step...
   std::vector<std::size_t> at = slots();
   for (std::size_t k = 0; k < at.size(); ++k) p.velocity[at[k]] = Vec2(velocity.at(k, 0), velocity.at(k, 1));
-  const StepReport report = simulation_->step(dt_);
+  // With [fluid] adaptive_time_step a substep that breaks the Courant limit (a splash at the body) is taken in
+  // pieces at the same body velocity; without, it stops the run with the diagnosis.
+  const StepReport report = simulation_->advance(dt_);
+  if (report.pieces > 1)
+    std::fprintf(stderr, "mpsfem-fluid: %s; took the substep in %d pieces\n", report.retry_reason.c_str(), report.pieces);
   // ...and end it exactly where the structure puts them.
   at = slots();
   FloatArray pressure = FloatArray::zeros({at.size()});

@@ -46,23 +46,13 @@ int run_alone(const fs::path& case_path, const fs::path& output, bool resume) {
   // sliver of a step (2e-12 s after 13,500 steps), whose rho/dt^2 and pair terms blow up.
   const TimeStepControl& control = scene.fluid.time;
   while (sim.time() < scene.end_time - 1e-6 * control.dt) {
-    double dt = std::min(sim.next_time_step(), scene.end_time - sim.time());
+    const double dt = std::min(sim.next_time_step(), scene.end_time - sim.time());
     // Adaptive: a step that breaks the Courant limit (a particle kicked hard within the step, where the step was
-    // chosen from the speeds before it) is taken again from its start at half the size, down to min_dt.
-    std::optional<Simulation::State> before;
-    if (control.adaptive) before = sim.save();
-    StepReport report;
-    while (true) {
-      try {
-        report = sim.step(dt);
-        break;
-      } catch (const CourantLimitExceeded& e) {
-        if (!before || 0.5 * dt < control.min_dt) throw;
-        std::fprintf(stderr, "mpsfem-fluid: %s; taking the step again with dt = %.4g s\n", e.what(), 0.5 * dt);
-        sim.restore(*before);
-        dt *= 0.5;
-      }
-    }
+    // chosen from the speeds before it) is taken again from its start in halves, down to min_dt.
+    const StepReport report = sim.advance(dt);
+    if (report.pieces > 1)
+      std::fprintf(stderr, "mpsfem-fluid: %s; took the step of %.4g s in %d pieces\n", report.retry_reason.c_str(), dt,
+                   report.pieces);
     out.record(sim, report);
     progress(false);
   }

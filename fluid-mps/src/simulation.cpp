@@ -6,6 +6,7 @@
 #include "mpsfem/fluid/pressure_gradient.hpp"
 #include "mpsfem/fluid/viscosity.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace mpsfem::fluid {
@@ -120,6 +121,43 @@ StepReport Simulation::step(double dt) {
   check_particles(settings_.time, particles_, settings_.spacing, dt, steps_, time_);
   report.ms_rest += watch.lap_ms();
   return report;
+}
+
+StepReport Simulation::advance(double interval) {
+  if (!settings_.time.adaptive) return step(interval);
+  const long first_step = steps_;
+  StepReport total;
+  total.pieces = 0;
+  double remaining = interval, piece = interval;
+  while (remaining > 1e-9 * interval) {
+    piece = std::min(piece, remaining);
+    const State before = save();
+    StepReport r;
+    try {
+      r = step(piece);
+    } catch (const CourantLimitExceeded& e) {
+      if (0.5 * piece < settings_.time.min_dt) throw;
+      restore(before);
+      piece *= 0.5;
+      total.retry_reason = e.what();
+      continue;
+    }
+    remaining -= piece;
+    ++total.pieces;
+    total.ppe.iterations += r.ppe.iterations;
+    total.ppe.residual = std::max(total.ppe.residual, r.ppe.residual);
+    total.ppe.ms_setup += r.ppe.ms_setup;
+    total.ppe.fresh_setup = total.ppe.fresh_setup || r.ppe.fresh_setup;
+    total.unknowns = r.unknowns;
+    total.removed += r.removed;
+    total.ms_neighbours += r.ms_neighbours;
+    total.ms_assembly += r.ms_assembly;
+    total.ms_solve += r.ms_solve;
+    total.ms_rest += r.ms_rest;
+  }
+  total.dt = interval;
+  steps_ = first_step + 1;
+  return total;
 }
 
 void Simulation::restore(const State& state) {

@@ -37,6 +37,8 @@ pressure_gradient = "difference"
 gradient_correction = "all"
 pair_distance = 0.9
 shifting = 0.01
+[fluid.free_surface]
+void_asymmetry = 0.2
 [fluid.ppe]
 solver = "cg-ic"
 [tank]

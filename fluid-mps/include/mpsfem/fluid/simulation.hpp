@@ -66,6 +66,9 @@ struct StepReport {
   std::size_t removed = 0;
   // Wall-clock milliseconds per phase.
   double ms_neighbours = 0.0, ms_assembly = 0.0, ms_solve = 0.0, ms_rest = 0.0;
+  // advance(): the steps the interval took (1 unless a step broke the Courant limit) and the last such diagnosis.
+  int pieces = 1;
+  std::string retry_reason;
 };
 
 class Simulation {
@@ -76,6 +79,12 @@ class Simulation {
   // Advances by dt (choose it with next_time_step()). Wall and dummy particles of bodies
   // move with the velocity they hold. Throws SimulationError with a diagnosis.
   StepReport step(double dt);
+  // Advances by `interval`, counted as one step: one MPS step, or, where a step breaks the Courant limit and
+  // the settings are adaptive, that step taken again from its start as two of half the size (and so on, down to
+  // [time] min_dt), until the interval is covered. Body particles keep the velocity they hold throughout, so a
+  // coupled substep ends where the coupler puts the body. The report sums the pieces (ppe: the worst residual,
+  // the iterations summed); without adaptive settings this is step(interval).
+  StepReport advance(double interval);
   double next_time_step() const { return choose_time_step(settings_.time, particles_, settings_.spacing); }
 
   Particles& particles() { return particles_; }
