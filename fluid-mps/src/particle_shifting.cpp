@@ -25,8 +25,8 @@ void particle_shifts(const Particles& particles, const NeighbourList& neighbours
   }
   shifts.assign(particles.size(), Vec2::Zero());
   const int n = static_cast<int>(particles.size());
-  const double scale = model.coefficient * model.spacing * model.spacing * kDimensions / model.n0;
-  const double cap = model.max_fraction * model.spacing;
+  const double scale = model.step_fraction * model.coefficient * model.spacing * model.spacing * kDimensions / model.n0;
+  const double cap = model.step_fraction * model.max_fraction * model.spacing;
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     if (particles.kind[i] != Kind::Fluid) continue;

@@ -99,14 +99,19 @@ StepReport Simulation::step(double dt) {
   for (int k = 0; k < report.unknowns; ++k) particles_.pressure[unknowns[k]] = pressure_unknowns_[k];
   interpolate_dummy_pressure(particles_, neighbours_, {radii_.number_density, settings_.density, settings_.gravity});
   // Shifts come from this step's arrangement (the neighbour distances are those of r^n) and are added after the move.
-  particle_shifts(particles_, neighbours_,
-                  {settings_.shifting, radii_.number_density, lattice_.n0_number_density, settings_.spacing, radii_.laplacian}, shifts_);
+  // Both they and the pair term act per nominal step ([time] dt), however an interval is cut into steps.
+  const double nominal_dt = settings_.time.dt;
+  ShiftingModel shifting{settings_.shifting, radii_.number_density, lattice_.n0_number_density, settings_.spacing,
+                         radii_.laplacian};
+  shifting.step_fraction = std::min(1.0, dt / nominal_dt);
+  particle_shifts(particles_, neighbours_, shifting, shifts_);
   correct_velocity(particles_, neighbours_,
                    {radii_.gradient, lattice_.n0_gradient, settings_.density, settings_.gradient_form,
                     settings_.gradient_correction},
                    velocity_star_, dt);
   stabilize_pairs(particles_, neighbours_,
-                  {settings_.pair_distance * settings_.spacing, settings_.pair_strength, radii_.number_density}, dt);
+                  {settings_.pair_distance * settings_.spacing, settings_.pair_strength, radii_.number_density, nominal_dt},
+                  dt);
   move_fluid(particles_, dt);
   for (std::size_t i = 0; i < shifts_.size(); ++i) particles_.position[i] += shifts_[i];
   apply_sponge(settings_.sponge, particles_, dt);  // damps V^{n+1}: the next step starts from it

@@ -57,6 +57,34 @@ TEST(DifferenceGradient, ExactForLinearPressureOnDisorderedParticles) {
 
 // Two fluid particles closing in: after the stabilisation (strength 1) and the move they are exactly `distance`
 // apart, each took half of the change (momentum kept); against a wall particle the fluid one takes all of it.
+// A pair at rest inside the pair distance, separated by one step, and by the same interval cut into four pieces
+// (as Simulation::advance does after a broken Courant limit): with the nominal step as time scale the pieces push
+// apart no faster in total than the whole step; removing the shortfall within each piece instead would push
+// about four times as fast.
+TEST(PairStabilization, CuttingTheStepDoesNotKickHarder) {
+  const double dt = 1e-3, distance = 0.9 * kSpacing;
+  auto separation_speed = [&](int pieces, double time_scale) {
+    Particles p;
+    p.add({0.0, 0.0}, Kind::Fluid);
+    p.add({0.8 * kSpacing, 0.0}, Kind::Fluid);
+    for (int k = 0; k < pieces; ++k) {
+      CellList cells;
+      NeighbourList neighbours;
+      cells.build(p.position, 2.1 * kSpacing);
+      neighbours.build(p.position, cells, 2.1 * kSpacing, 2.1 * kSpacing);
+      stabilize_pairs(p, neighbours, {distance, 1.0, 2.1 * kSpacing, time_scale}, dt / pieces);
+      move_fluid(p, dt / pieces);
+    }
+    return p.velocity[1].x() - p.velocity[0].x();
+  };
+  const double whole = separation_speed(1, dt);
+  EXPECT_NEAR(whole, 0.1 * kSpacing / dt, 1e-9);  // the shortfall removed within the step
+  const double cut = separation_speed(4, dt);
+  EXPECT_GT(cut, 0.5 * whole);
+  EXPECT_LE(cut, whole * (1.0 + 1e-9));
+  EXPECT_GT(separation_speed(4, 0.0), 3.0 * whole);  // what the time scale prevents
+}
+
 TEST(PairStabilization, PairEndsTheStepAtTheDistance) {
   const double dt = 1e-3, distance = 0.9 * kSpacing;
   for (Kind other : {Kind::Fluid, Kind::Wall}) {

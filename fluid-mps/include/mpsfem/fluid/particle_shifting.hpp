@@ -19,6 +19,9 @@ struct ShiftingModel {
   double spacing;        // l0
   double normal_radius;  // radius of the surface normal
   double max_fraction = 0.1;  // a shift is at most this many spacings
+  // The step's share of the nominal [time] dt (at most 1): A acts per nominal step, so the pieces of a step that
+  // Simulation::advance cut up shift as much together as the whole step would.
+  double step_fraction = 1.0;
 };
 
 // The shift of every particle (zero for non-fluid particles); empty when the coefficient is 0.
