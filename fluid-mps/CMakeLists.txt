@@ -51,11 +51,18 @@ endif()
 # fluid_test(NAME LABEL): tests/test_NAME.cpp as test_fluid_NAME, labelled LABEL (fluid: the default suite;
 # validation: the slow suite). One thread: OpenMP spin-waiting on a shared 2-core machine costs more than it gains
 # at these sizes.
+# fluid_test(NAME LABEL ONE_PROCESS): one ctest entry for the whole executable, for tests whose checks share one
+# expensive run (a separate process per check would repeat it).
 function(fluid_test name label)
   add_executable(test_fluid_${name} tests/test_${name}.cpp)
   target_link_libraries(test_fluid_${name} PRIVATE mpsfem_fluid GTest::gtest_main)
-  gtest_discover_tests(test_fluid_${name} TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
-                       PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 900)
+  if("ONE_PROCESS" IN_LIST ARGN)
+    add_test(NAME fluid.${name} COMMAND test_fluid_${name})
+    set_tests_properties(fluid.${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 900)
+  else()
+    gtest_discover_tests(test_fluid_${name} TEST_PREFIX "fluid." DISCOVERY_TIMEOUT 30
+                         PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 900)
+  endif()
 endfunction()
 
 # Fast unit tests of the interaction models (default suite).
@@ -67,8 +74,9 @@ fluid_test(advance fluid)
 # The offset-free gradient and what stabilises it: pair stabilisation, particle shifting (default suite).
 fluid_test(stabilization fluid)
 
-# Hydrostatic tank with the stabilised scheme: 7500 steps, about 36 s alone on one core (default suite).
-fluid_test(hydrostatic fluid)
+# Hydrostatic tank with the stabilised scheme: 7500 steps, about 36 s alone on one core, shared by its four checks
+# (default suite).
+fluid_test(hydrostatic fluid ONE_PROCESS)
 
 # The executable's outputs, restart and protocol participant, as a library its tests link too.
 add_library(mpsfem_fluid_app app/fluid_output.cpp app/coupled_fluid.cpp app/restart.cpp)
@@ -81,7 +89,7 @@ target_link_libraries(mpsfem-fluid PRIVATE mpsfem_fluid_app CLI11::CLI11)
 
 # Dam break (Martin & Moyce 1952) with a = 20 spacings: surge front, column height, volume.
 # About 20 s of CPU. Labelled validation while the front and column height are outside 5% (see CASE.md).
-fluid_test(dambreak validation)
+fluid_test(dambreak validation ONE_PROCESS)
 target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${CMAKE_SOURCE_DIR}/../shared/data/dambreak")
 
 # Benchmark (`./mpsfem bench fluid`): ms per step by phase on still-water tanks of 20k-160k particles,
