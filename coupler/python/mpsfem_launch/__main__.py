@@ -23,6 +23,9 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--resume", action="store_true",
                      help="go on from the latest restart point in the output folder (fluid only: the latest complete "
                           "snapshot; coupled: the latest window end where the fluid, the structure and the coupler saved their state)")
+    run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", dest="overrides",
+                     help="run a variant of the case with this value (repeatable; array entries by index, e.g. "
+                          "bodies.0.flexible=false); the variant goes to OUTPUT/case.toml, so --output is required")
     bench = commands.add_parser("bench", help="benchmarks that print figures")
     bench.add_argument("what", choices=sorted(BENCHMARKS))
     bench.add_argument("args", nargs=argparse.REMAINDER)
@@ -49,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     plot.add_argument("--impact-probe", default="p6", help="probe whose largest impact picks the snapshots")
     args = parser.parse_args(argv)
     if args.command == "run":
-        return run_case(args.case, args.output.resolve() if args.output else None, args.resume)
+        return run_case(args.case, args.output.resolve() if args.output else None, args.resume, args.overrides)
     if args.command == "plot":
         times = [float(v) for v in args.times.split(",")] if args.times else None
         return plot_run(args.run.resolve(), args.out.resolve() if args.out else None, times, args.impact_probe)

@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+from .overrides import OverrideError, write_variant
 from .processes import Process, stop_all
 from .progress import Progress
 from .restart_point import common_restart_tick
@@ -85,11 +86,18 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def run_case(case: Path | None, output: Path | None = None, resume: bool = False) -> int:
+def run_case(case: Path | None, output: Path | None = None, resume: bool = False, overrides: list[str] = ()) -> int:
+    """Runs case (the demo when None) into output. With overrides (`section.key=value`), runs the variant that
+    they make of it, written to output/case.toml; output must then be given, so the variant cannot overwrite
+    the case's own run."""
     case = case or DEMO
     try:
+        if overrides:
+            if output is None:
+                raise CaseError("--set makes a variant of the case: name its output folder with --output")
+            case = write_variant(case, list(overrides), output / "case.toml")
         scene = load_scene(case, output)
-    except CaseError as e:
+    except (CaseError, OverrideError) as e:
         say(str(e))
         return 2
     start_tick = 0
@@ -101,7 +109,8 @@ def run_case(case: Path | None, output: Path | None = None, resume: bool = False
         else:
             say(f"no window end in {scene.output} where every process saved its state: starting from t = 0")
     scene.output.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(scene.case, scene.output / "case.toml")
+    if scene.case != (scene.output / "case.toml").resolve():
+        shutil.copyfile(scene.case, scene.output / "case.toml")
     kind = "coupled: coupler + fluid + structure" if scene.coupled else "fluid only"
     say(f"running {scene.name} ({kind}); outputs in {scene.output}")
 
