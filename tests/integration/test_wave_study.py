@@ -92,7 +92,10 @@ def test_wave_study_reports_a_known_wave_and_resumes(tmp_path):
     # A longer record runs again; a shorter one is analysed on the existing record cut at the new end.
     shorter = study(case, tmp_path / "study", "fixed", end=10.0)
     assert shorter.returncode == 0 and "running tiny_tank" not in shorter.stderr
-    assert float(table_rows(tmp_path / "study")[0]["simulated_s"]) == pytest.approx(10.0, abs=2e-3)
+    rows = {r["dt_setting"]: r for r in table_rows(tmp_path / "study")}
+    assert float(rows["dt0.002"]["simulated_s"]) == pytest.approx(10.0, abs=2e-3)
+    # The table still holds the run this invocation did not ask for, at the end it was run to.
+    assert float(rows["adaptive"]["simulated_s"]) == pytest.approx(12.0, abs=2e-3)
     longer = study(case, tmp_path / "study", "fixed", end=13.0)
     assert longer.returncode == 0 and "running tiny_tank" in longer.stderr
     # ... and goes on from the last snapshot, its wall time counted over the span each invocation ran.
@@ -102,7 +105,7 @@ def test_wave_study_reports_a_known_wave_and_resumes(tmp_path):
     timing = json.loads((folder / "timing.json").read_text())
     assert [t["from_s"] for t in timing] == [0.0, pytest.approx(12.0, abs=1e-9)]
     assert timing[1]["to_s"] == pytest.approx(13.0, abs=2e-3)
-    row = table_rows(tmp_path / "study")[0]
+    row = next(r for r in table_rows(tmp_path / "study") if r["dt_setting"] == "dt0.002")
     wall = sum(t["wall_s"] for t in timing)
     assert float(row["wall_per_simulated_s"]) == pytest.approx(wall / 13.0, rel=1e-3)
     # An invocation stopped from outside (exit 130) is gone on with; one that failed by itself is final.

@@ -6,7 +6,7 @@ Each (case, dt setting) runs fluid-only into OUTPUT/<case>-<setting>/run/ from a
 done.json says it reached at least the requested end (or its fluid.h5 already covers it), so a study that
 stopped goes on where it left off; a run that failed is kept as it is (delete its folder to run it again).
 The table (OUTPUT/wave_study.md and .csv) and the plot (OUTPUT/wave_study.png) are written from what the
-runs left.
+runs left, for every run in OUTPUT (also those of earlier invocations with other cases or settings).
 
 dt settings: `fixed` (the case's [time] dt), a number (that fixed dt), `adaptive` ([fluid]
 adaptive_time_step = true: dt = min(case dt, courant/2 l0 / v_max)) or `adaptive:DT` (adaptive, at most DT).
@@ -185,6 +185,24 @@ def analyse_run(case: dict, run: Path, gauge: str = DEFAULT_GAUGE, pair: tuple[s
     return row
 
 
+def _row(folder: Path, gauge: str, pair: tuple[str, str], end: float | None = None) -> dict:
+    """The table row of one study run: folder holds its case variant (case.toml), done.json and run/. The record
+    is analysed up to end (default: the end the run was last asked for)."""
+    summary = json.loads((folder / "done.json").read_text())
+    with open(folder / "case.toml", "rb") as f:
+        case = tomllib.load(f)
+    case_end = float(end if end is not None else case["time"]["end"])
+    row = {"case": folder.name.removesuffix(f"-{summary['setting']}"), "spacing_m": float(case["fluid"]["spacing"]),
+           "dt_setting": summary["setting"], "adaptive": summary["adaptive"], "exit": summary["exit"],
+           "wall_s": summary["wall_s"]}
+    row.update(analyse_run(case, folder / "run", gauge, pair, t_max=case_end))
+    row["target_height_m"] = float(case["wavemaker"]["height"]) if "wavemaker" in case else float("nan")
+    timed = summary.get("timed_s", 0.0)
+    row["wall_per_simulated_s"] = row["wall_s"] / timed if timed > 0 else float("nan")
+    row["completed"] = summary["exit"] == 0 and row["simulated_s"] >= case_end - 0.5 * summary["dt"]
+    return row
+
+
 def _fmt(v, spec: str) -> str:
     return "" if isinstance(v, float) and not math.isfinite(v) else format(v, spec)
 
@@ -264,7 +282,7 @@ def wave_study(cases: list[Path] | None, dt_settings: list[str], end: float | No
     cases = [c.resolve() for c in cases] if cases else [ROOT / c for c in DEFAULT_CASES]
     output = output or ROOT / "runs" / "study-waves"
     output.mkdir(parents=True, exist_ok=True)
-    rows = []
+    requested: dict[Path, float] = {}
     for case_file in cases:
         with open(case_file, "rb") as f:
             case = tomllib.load(f)
@@ -273,19 +291,18 @@ def wave_study(cases: list[Path] | None, dt_settings: list[str], end: float | No
             label = parse_dt(setting, float(case["time"]["dt"]))[0]
             folder = output / f"{case_file.stem}-{label}"
             say(f"study: {case_file.name}, {label}, to t = {case_end:g} s")
-            summary = _run_one(case, setting, case_end, folder)
-            row = {"case": case_file.stem, "spacing_m": float(case["fluid"]["spacing"]), "dt_setting": label,
-                   "adaptive": summary["adaptive"], "exit": summary["exit"], "wall_s": summary["wall_s"]}
-            row.update(analyse_run(case, folder / "run", gauge, pair, t_max=case_end))
-            row["target_height_m"] = float(case["wavemaker"]["height"]) if "wavemaker" in case else float("nan")
-            timed = summary.get("timed_s", 0.0)
-            row["wall_per_simulated_s"] = row["wall_s"] / timed if timed > 0 else float("nan")
-            row["completed"] = summary["exit"] == 0 and row["simulated_s"] >= case_end - 0.5 * summary["dt"]
-            rows.append(row)
+            _run_one(case, setting, case_end, folder)
+            requested[folder] = case_end
+    # The table covers every run in the study folder, so a study can grow over several invocations (one spacing
+    # or time step at a time) and still come out as one table; this invocation's runs are cut at its end.
+    folders = sorted(done.parent for done in output.glob("*/done.json"))
+    rows = [_row(folder, gauge, pair, requested.get(folder)) for folder in folders]
+    finished = all(row["completed"] for folder, row in zip(folders, rows) if folder in requested)
+    rows.sort(key=lambda r: (-r["spacing_m"], r["dt_setting"]))
     table = _table(rows, gauge, pair)
     (output / "wave_study.md").write_text(table)
     _csv(rows, output / "wave_study.csv", gauge, pair)
     _plot(rows, output / "wave_study.png")
     print(table)
     say(f"study: table and plot in {output}")
-    return 0 if all(r["completed"] for r in rows) else 1
+    return 0 if finished else 1
