@@ -58,7 +58,7 @@ def read_case(run: Path) -> dict:
 
 
 def read_probes(run: Path) -> dict[str, np.ndarray]:
-    with h5py.File(run / "fluid.h5", "r") as f:
+    with h5py.File(run / "fluid.h5", "r", swmr=True) as f:
         return {name: f["probes"][name][()] for name in f["probes"]} if "probes" in f else {}
 
 
@@ -254,7 +254,7 @@ def _gauges(file: Path, levels: list[dict], data: dict[str, np.ndarray], wave: P
 
 
 def _displacement(file: Path, interface: Path) -> bool:
-    with h5py.File(interface, "r") as f:
+    with h5py.File(interface, "r", swmr=True) as f:
         if "structure/result/displacement" not in f:
             return False
         windows = f["windows/tick"].shape[0]

@@ -69,7 +69,7 @@ def parse_dt(setting: str, case_dt: float) -> tuple[str, bool, float]:
 
 
 def read_fluid(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    with h5py.File(path, "r") as f:
+    with h5py.File(path, "r", swmr=True) as f:
         steps = f["steps"][()] if "steps" in f else np.zeros((0, 7))
         probes = {name: f["probes"][name][()] for name in f["probes"]} if "probes" in f else {}
     return steps, probes
