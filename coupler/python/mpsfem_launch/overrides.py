@@ -10,6 +10,8 @@ from pathlib import Path
 
 import tomli_w
 
+from .scene import read_case_file
+
 
 class OverrideError(ValueError):
     """An override that cannot be applied; the message names it."""
@@ -48,13 +50,7 @@ def apply_override(case: dict, override: str) -> None:
 def write_variant(case_path: Path, overrides: list[str], destination: Path) -> Path:
     """Writes case_path with overrides applied to destination and returns it. Relative programs
     (`command = ["./x"]`) are made absolute first, since the variant lives in another folder."""
-    try:
-        with open(case_path, "rb") as f:
-            case = tomllib.load(f)
-    except FileNotFoundError:
-        raise OverrideError(f"{case_path}: no such case file") from None
-    except tomllib.TOMLDecodeError as e:
-        raise OverrideError(f"{case_path}: {e}") from None
+    case = read_case_file(case_path)
     for override in overrides:
         apply_override(case, override)
     for section in case.values():

@@ -56,14 +56,18 @@ def _solver_command(case_path: Path, section: dict, name: str, known: dict[str, 
     return known[solver]
 
 
-def load_scene(case_path: Path, output: Path | None = None) -> Scene:
+def read_case_file(case_path: Path) -> dict:
     try:
         with open(case_path, "rb") as f:
-            case = tomllib.load(f)
+            return tomllib.load(f)
     except FileNotFoundError:
         raise CaseError(f"{case_path}: no such case file") from None
     except tomllib.TOMLDecodeError as e:
         raise CaseError(f"{case_path}: {e}") from None
+
+
+def load_scene(case_path: Path, output: Path | None = None) -> Scene:
+    case = read_case_file(case_path)
     for section in case:
         if section not in SECTIONS:
             raise CaseError(f"{case_path}: {section}: unknown section (expected one of {', '.join(sorted(SECTIONS))})")
