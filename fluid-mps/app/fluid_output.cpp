@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 
 #include "restart.hpp"
 
@@ -87,6 +88,9 @@ void write_xdmf(const fs::path& path, const std::vector<Entry>& entries) {
 
 namespace {
 
+// Rows of "steps": the step's outcome, then wall-clock milliseconds per phase (the solve without its set-up).
+constexpr std::size_t kStepColumns = 12;
+
 // Moves an earlier fluid.h5 aside before the new one truncates it; its rows are copied back.
 fs::path set_aside(const fs::path& output, long resumed_at_step) {
   const fs::path old = output / "fluid.h5", aside = output / "fluid.h5.before-resume";
@@ -108,8 +112,10 @@ FluidOutput::FluidOutput(const fs::path& output, const Scene& scene, const std::
   h5_.attribute("spacing", scene.fluid.spacing);
   h5_.attribute("end_time", scene.end_time);
   for (const Probe& probe : scene.probes) probes_.push_back(&h5_.series("probes/" + probe.name, {2}));  // rows: time, value
-  steps_ = &h5_.series("steps", {7});
-  h5_.attribute("steps_columns", "time dt ppe_iterations ppe_residual max_speed fluid_particles ppe_unknowns");
+  steps_ = &h5_.series("steps", {kStepColumns});
+  h5_.attribute("steps_columns",
+                "time dt ppe_iterations ppe_residual max_speed fluid_particles ppe_unknowns "
+                "ms_neighbours ms_assembly ms_ppe_setup ms_ppe_solve ms_rest");
   h5_.attribute("probe_columns", "time value (pressure [Pa] or level [m])");
   h5_.start();
   if (resumed_at_step < 0) {
@@ -117,12 +123,15 @@ FluidOutput::FluidOutput(const fs::path& output, const Scene& scene, const std::
     return;
   }
   // Rows up to the restart time come back from the file set aside, then it goes.
-  auto carry = [&](const std::string& name, io::H5Series::Series& series) {
-    for (const auto& row : read_rows(aside_, name))
-      if (row.front() <= simulation.time() + 1e-12) series.append(row);
+  auto carry = [&](const std::string& name, io::H5Series::Series& series, std::size_t columns) {
+    for (auto row : read_rows(aside_, name))
+      if (row.front() <= simulation.time() + 1e-12) {
+        row.resize(columns, std::numeric_limits<double>::quiet_NaN());  // a file of a build with fewer columns
+        series.append(row);
+      }
   };
-  for (std::size_t k = 0; k < scene.probes.size(); ++k) carry("probes/" + scene.probes[k].name, *probes_[k]);
-  carry("steps", *steps_);
+  for (std::size_t k = 0; k < scene.probes.size(); ++k) carry("probes/" + scene.probes[k].name, *probes_[k], 2);
+  carry("steps", *steps_, kStepColumns);
   h5_.flush();
   fs::remove(aside_);
   std::vector<fs::path> files;
@@ -148,7 +157,8 @@ void FluidOutput::record(const Simulation& sim, const StepReport& report) {
   pending_rows_.push_back({steps_,
                            {sim.time(), report.dt, static_cast<double>(report.ppe.iterations), report.ppe.residual,
                             fastest_fluid_particle(p).speed, static_cast<double>(p.count(Kind::Fluid)),
-                            static_cast<double>(report.unknowns)}});
+                            static_cast<double>(report.unknowns), report.ms_neighbours, report.ms_assembly,
+                            report.ppe.ms_setup, report.ms_solve - report.ppe.ms_setup, report.ms_rest}});
   if (sim.steps() % scene_.output_every == 0) pending_snapshots_.push_back(copy_for_snapshot(sim));
   if (writing_ == Writing::EachStep) commit();
 }

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import time
 from pathlib import Path
 
 import h5py
@@ -45,7 +46,9 @@ def run(tmp: Path, name: str, end: float, output: Path, resume: bool = False) ->
     case = tmp / f"{name}.toml"
     case.write_text(CASE.format(end=end))
     args = [str(FLUID), "--case", str(case), "--output", str(output)] + (["--resume"] if resume else [])
+    started = time.monotonic()
     result = subprocess.run(args, capture_output=True, text=True, timeout=300, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    result.wall_ms = 1e3 * (time.monotonic() - started)
     assert result.returncode == 0, result.stderr
     return result
 
@@ -59,7 +62,7 @@ def last_snapshot(output: Path) -> dict[str, np.ndarray]:
 
 def test_resumed_run_matches_a_straight_run_and_skips_a_broken_snapshot(tmp_path):
     straight, resumed = tmp_path / "straight", tmp_path / "resumed"
-    run(tmp_path, "straight", 0.16, straight)
+    straight_run = run(tmp_path, "straight", 0.16, straight)
     run(tmp_path, "first", 0.08, resumed)
     (resumed / "snapshots" / "step_000999.h5").write_bytes(b"cut short by a kill")
     result = run(tmp_path, "second", 0.16, resumed, resume=True)
@@ -80,3 +83,13 @@ def test_resumed_run_matches_a_straight_run_and_skips_a_broken_snapshot(tmp_path
     assert np.all(np.diff(sb[:, 0]) > 0)
     assert np.abs(sa[:, 1] - sb[:, 1]).max() < 1e-4 * np.abs(sa[:, 1]).max()
     assert (resumed / "snapshots.xdmf").read_text().count("<Grid Name=\"t") == 5  # steps 0, 50, 100, 150, 200
+
+    # The step series: the step's outcome, then its phases' wall-clock ms, which fit in the run's wall time.
+    with h5py.File(straight / "fluid.h5", "r") as f:
+        steps, columns = f["steps"][()], f.attrs["steps_columns"]
+    columns = (columns.decode() if isinstance(columns, bytes) else str(columns)).split()
+    assert steps.shape == (200, len(columns)) and columns[7:] == [
+        "ms_neighbours", "ms_assembly", "ms_ppe_setup", "ms_ppe_solve", "ms_rest"]
+    phases = steps[:, 7:]
+    assert np.all(np.isfinite(phases)) and np.all(phases >= 0)
+    assert 0 < phases.sum() < straight_run.wall_ms
