@@ -16,7 +16,8 @@
 //    earlier matrix is still a fixed SPD preconditioner of the current one. It is mapped onto the current
 //    unknowns by the ids of set_unknown_ids() (unknowns that are new get a Jacobi step), or without ids
 //    kept only while the dimension and a sample of the matrix rows are unchanged; it is rebuilt when
-//    the iterations it costs beyond those of its best solve add up to more than its set-up took.
+//    the iterations it costs beyond those of its best solve add up to more than its set-up took, and built
+//    before every solve for a while where even one step made it too costly.
 // The ParCSR matrix and vectors are filled directly (hypre's internal headers): the IJ interface took 30-50 ms
 // per set-up at 38k unknowns, a third of the set-up.
 #include "mpsfem/fluid/ppe_solvers.hpp"
@@ -324,8 +325,11 @@ class AmgCgSolver final : public PressureSolver {
     }
     const auto begin = std::chrono::steady_clock::now();
     SolveReport report;
-    const bool reuse = hierarchy_ && !stale_ && (have_ids ? map_by_ids() : same_numbering(a));
+    const bool keep_mode = build_each_step_ == 0;
+    if (!keep_mode) --build_each_step_;
+    const bool reuse = hierarchy_ && !stale_ && keep_mode && (have_ids ? map_by_ids() : same_numbering(a));
     if (!reuse) rebuild(a, have_ids);
+    age_ = reuse ? age_ + 1 : 0;
     if (!identity_map_) diagonal_ = a.diagonal();  // for the Jacobi step on new unknowns
     report.ms_setup = ms_since(begin);
     report.fresh_setup = !reuse;
@@ -348,20 +352,26 @@ class AmgCgSolver final : public PressureSolver {
       report.iterations += fresh_iterations;
     }
     const double ms_iterations = ms_since(iterations_begin);
+    const double ms_per_iteration = ms_iterations / std::max(1, report.iterations);
     if (report.fresh_setup) {
-      // After a rebuild in mid-solve the iterations left say nothing of the new hierarchy: the next solve sets it.
-      fresh_iterations_ = reuse ? 0 : std::max(1, fresh_iterations);
+      // After a rebuild in mid-solve the iterations left say nothing of the new hierarchy: the fewest of the
+      // last hierarchy built before a solve stay the measure of a fresh one.
+      if (!reuse) fresh_iterations_ = std::max(1, fresh_iterations);
+      // A kept hierarchy that went bad within one step will do so again: build one before each solve for a
+      // while (a wave tank, whose surface particles change every step: 25-30 iterations with a hierarchy one step
+      // old against 13-14 with a fresh one), then try keeping one again.
+      if (reuse && age_ == 1) build_each_step_ = kBuildEachStepFor;
       setup_ms_ = report.ms_setup;
       lost_ms_ = 0.0;
-    } else if (fresh_iterations_ == 0) {
-      fresh_iterations_ = std::max(1, report.iterations);
+      age_ = 0;
     } else {
       // Rebuild once the iterations this hierarchy costs beyond its best solve add up to its set-up time
       // (the best, not the first: a first solve from a poor start takes more).
       fresh_iterations_ = std::min(fresh_iterations_, std::max(1, report.iterations));
       const int extra = report.iterations - fresh_iterations_;
-      if (extra > 0) lost_ms_ += extra * ms_iterations / std::max(1, report.iterations);
+      if (extra > 0) lost_ms_ += extra * ms_per_iteration;
       stale_ = lost_ms_ > setup_ms_;
+      if (stale_ && age_ == 1) build_each_step_ = kBuildEachStepFor;
     }
     report.residual = relative_residual(a, b, x);
     return report;
@@ -500,6 +510,7 @@ class AmgCgSolver final : public PressureSolver {
   }
 
   static constexpr int kSampleStride = 16;
+  static constexpr int kBuildEachStepFor = 20;  // solves, before a kept hierarchy is tried again
 
   double tolerance_;
   int max_iterations_;
@@ -508,6 +519,8 @@ class AmgCgSolver final : public PressureSolver {
   int fresh_iterations_ = 0;  // the fewest of a solve with this hierarchy
   double setup_ms_ = 0.0;     // its set-up time
   double lost_ms_ = 0.0;      // time of the iterations it cost beyond fresh_iterations_ since
+  int age_ = 0;               // solves since the one it was built for
+  int build_each_step_ = 0;   // solves left that build their own hierarchy
   std::vector<std::int64_t> next_ids_;
   bool have_next_ids_ = false;
   std::vector<int> slot_of_id_;  // id -> unknown of the hierarchy, -1 for none

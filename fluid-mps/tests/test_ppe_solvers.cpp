@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 #include <string>
 
 namespace mpsfem::fluid {
@@ -71,6 +73,59 @@ TEST(PressureSolvers, AgreeWithCholmodOverConsecutiveSteps) {
     EXPECT_LT(worst, 1e-6) << name;
   }
 }
+
+// A 5-point Laplacian on an n x n grid (Dirichlet all round), scaled symmetrically by 1 + spread * u with u
+// uniform in [0, 1) from seed: SPD, and a different scaling makes an earlier AMG hierarchy a poor preconditioner.
+SparseMatrix scaled_laplacian(int n, double spread, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double> d(static_cast<std::size_t>(n * n));
+  for (double& v : d) v = 1.0 + spread * uniform(random);
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int k = i * n + j;
+      entries.emplace_back(k, k, 4.0 * d[k] * d[k]);
+      auto link = [&](int other) { entries.emplace_back(k, other, -d[k] * d[other]); };
+      if (i > 0) link(k - n);
+      if (i + 1 < n) link(k + n);
+      if (j > 0) link(k - 1);
+      if (j + 1 < n) link(k + 1);
+    }
+  SparseMatrix a(n * n, n * n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  return a;
+}
+
+#ifdef MPSFEM_HAVE_HYPRE
+// The cg-amg solver keeps its hierarchy between solves; where even one solve later it needs more than half as many
+// iterations again as a fresh one (a wave tank, whose free surface changes every step), it builds one before
+// each solve for a while instead of solving with the old one first and rebuilding halfway.
+TEST(PressureSolvers, AmgBuildsBeforeEachSolveWhereAKeptHierarchyFailsAtOnce) {
+  constexpr int n = 60;
+  auto solver = make_pressure_solver("cg-amg", 1e-8, 1000);
+  std::vector<std::int64_t> ids(n * n);
+  std::iota(ids.begin(), ids.end(), 0);
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(n * n);
+  std::vector<SolveReport> reports;
+  for (unsigned step = 0; step < 4; ++step) {
+    const SparseMatrix a = scaled_laplacian(n, 1.0, step);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n * n);
+    solver->set_unknown_ids(ids);
+    reports.push_back(solver->solve(a, b, x));
+    EXPECT_LT((b - a * x).norm(), 1e-7 * b.norm()) << "solve " << step;
+  }
+  const int fresh = reports[0].iterations;
+  // Solve 1 tried the kept hierarchy, gave up past 1.5 fresh + 3 iterations and rebuilt halfway.
+  EXPECT_TRUE(reports[1].fresh_setup);
+  EXPECT_GT(reports[1].iterations, fresh + fresh / 2 + 3);
+  // Solves 2 and 3 built theirs first, and took about as many iterations as the first.
+  for (int s = 2; s < 4; ++s) {
+    EXPECT_TRUE(reports[s].fresh_setup) << "solve " << s;
+    EXPECT_LE(reports[s].iterations, fresh + 2) << "solve " << s;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace mpsfem::fluid
