@@ -1,0 +1,111 @@
+"""The flexible plate beside the rigid one (paper section 3.3, Fig. 16): mid-plate displacement and the pressure at
+one probe, with per-period peak and impact duration.
+
+    python docs/results/flexible_vs_rigid.py RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1]
+
+RIGID_RUN: a fluid-only plate run (fluid.h5); FLEXIBLE_RUN: the coupled run of the same scene (fluid.h5 and
+interface.h5). Impact periods are those of `./mpsfem plot` (coupler/python/mpsfem_launch/plot.py), taken over
+the time both runs cover. Per period: the peak pressure at the probe (raw samples, no filtering) and the impact
+duration, the length of the stretch around the peak over which the pressure stays above --level times that
+peak (default 0.1). Writes PREFIX.png (displacement and pressure histories) and PREFIX.md (the table), and
+prints the table."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
+from mpsfem_launch.plot import _plt, impact_periods, probe_kinds, read_case, read_probes  # noqa: E402
+from mpsfem_launch.wave_analysis import wave_from_case  # noqa: E402
+
+
+def mid_displacement(run: Path) -> np.ndarray:
+    """(t, v) of the structure node nearest the middle of the first body, at accepted window ends."""
+    with h5py.File(run / "interface.h5", "r", swmr=True) as f:
+        windows = f["windows/tick"].shape[0]
+        tick = f["structure/result/tick"][:windows]
+        v = f["structure/result/displacement"][:windows, :, 1]
+        nodes = f["structure/nodes/position"][()]
+        body = f["structure/nodes/body"][()]
+        seconds = float(f.attrs["seconds_per_tick"])
+    mine = np.flatnonzero(body == 0)
+    node = mine[np.argmin(np.linalg.norm(nodes[mine] - nodes[mine].mean(axis=0), axis=1))]
+    return np.column_stack([tick * seconds, v[:, node]])
+
+
+def impacts(series: np.ndarray, periods: list[tuple[float, float]], level: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per period: the peak and the impact duration (time around the peak with p > level * peak)."""
+    peaks, durations = [], []
+    t, p = series[:, 0], series[:, 1]
+    for t0, t1 in periods:
+        inside = np.flatnonzero((t >= t0) & (t < t1))
+        k = inside[np.argmax(p[inside])]
+        above = p > level * p[k]
+        lo, hi = k, k
+        while lo > inside[0] and above[lo - 1]:
+            lo -= 1
+        while hi < inside[-1] and above[hi + 1]:
+            hi += 1
+        peaks.append(p[k])
+        durations.append(t[hi] - t[lo])
+    return np.array(peaks), np.array(durations)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("rigid", type=Path)
+    parser.add_argument("flexible", type=Path)
+    parser.add_argument("--out", type=Path, required=True, help="PREFIX: writes PREFIX.png and PREFIX.md")
+    parser.add_argument("--probe", default="p6")
+    parser.add_argument("--level", type=float, default=0.1, help="fraction of the peak that bounds an impact")
+    args = parser.parse_args()
+    case = read_case(args.flexible)
+    wave = wave_from_case(case)
+    runs = {"rigid": read_probes(args.rigid), "flexible": read_probes(args.flexible)}
+    pressures, _ = probe_kinds(case, runs["flexible"])
+    x_lead = min(float(p["at"][0]) for p in pressures)
+    end = min(float(r[args.probe][-1, 0]) for r in runs.values())
+    common = {name: r[args.probe][r[args.probe][:, 0] <= end] for name, r in runs.items()}
+    periods = impact_periods([common["rigid"], common["flexible"]], wave, x_lead)
+    lines = [f"Probe {args.probe}: peak pressure (raw samples) and impact duration (p above {args.level:g} of the "
+             f"period's peak) per impact period, mean (sample std) over {len(periods)} periods"
+             + (f" from {periods[0][0]:.3f} to {periods[-1][1]:.3f} s." if periods else "."), "",
+             "| plate | peak [kPa] | duration [ms] |", "|---|---|---|"]
+    for name, series in common.items():
+        if periods:
+            peak, duration = impacts(series, periods, args.level)
+            std = lambda a: np.std(a, ddof=1) if len(a) > 1 else float("nan")
+            lines.append(f"| {name} | {np.mean(peak) / 1e3:.2f} ({std(peak) / 1e3:.2f}) | "
+                         f"{np.mean(duration) * 1e3:.0f} ({std(duration) * 1e3:.0f}) |")
+    text = "\n".join(lines) + "\n"
+    plt = _plt()
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    mid = mid_displacement(args.flexible)
+    axes[0].plot(mid[:, 0], mid[:, 1] * 1e3, lw=0.8)
+    axes[0].set_ylabel("mid-plate v [mm]")
+    axes[0].set_title("flexible plate: vertical displacement of the middle node (window ends)", fontsize=9)
+    for name, series in common.items():
+        axes[1].plot(series[:, 0], series[:, 1] / 1e3, lw=0.6, label=name)
+    for t0, _ in periods:
+        axes[1].axvline(t0, color="0.7", lw=0.4)
+    axes[1].set(xlabel="t [s]", ylabel=f"{args.probe} [kPa]")
+    axes[1].set_title(f"pressure at {args.probe} (raw samples, no filtering; grey: impact-period cuts)", fontsize=9)
+    axes[1].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.out.with_suffix(".png"), dpi=120)
+    plt.close(fig)
+    args.out.with_suffix(".md").write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
