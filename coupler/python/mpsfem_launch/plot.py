@@ -199,32 +199,42 @@ def _view(case: dict) -> tuple[tuple[float, float], tuple[float, float]] | None:
 
 
 def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, arrows: int = 400) -> None:
+    """One panel per snapshot, all on one pressure colour scale (0.5th to 99.5th percentile of the fluid particles
+    shown, so that a single spiking particle does not wash the others out) and one arrow scale (a key gives 1 m/s)."""
     plt = _plt()
     view = _view(case)
     n = len(chosen)
-    fig, axes = plt.subplots(n, 1, figsize=(10, 0.6 + (3.2 if view else 2.6) * n), squeeze=False)
-    for ax, (time, snap) in zip(axes[:, 0], chosen):
+    frames = []
+    for time, snap in chosen:
         with h5py.File(snap, "r") as f:
             pos, vel, p, kind = f["position"][()], f["velocity"][()], f["pressure"][()], f["kind"][()]
         if view:
             inside = (pos[:, 0] >= view[0][0]) & (pos[:, 0] <= view[0][1]) & (pos[:, 1] >= view[1][0]) & (pos[:, 1] <= view[1][1])
         else:
             inside = np.ones(len(pos), dtype=bool)
-        fluid = inside & (kind == 0)
-        solid = inside & (kind != 0)
+        frames.append((time, pos, vel, p, inside & (kind == 0), inside & (kind != 0)))
+    shown = np.concatenate([p[fluid] for _, _, _, p, fluid, _ in frames]) / 1000
+    low, high = np.percentile(shown, [0.5, 99.5]) if len(shown) else (0.0, 1.0)
+    width = (view[0][1] - view[0][0]) if view else float(case.get("tank", {}).get("width", 1.0))
+    per_mps = 0.04 * width  # the arrow length of 1 m/s, in plot units (m)
+    fig, axes = plt.subplots(n, 1, figsize=(10, 0.6 + (3.2 if view else 2.6) * n), squeeze=False)
+    for ax, (time, pos, vel, p, fluid, solid) in zip(axes[:, 0], frames):
         size = 4 if view else 0.5
         ax.scatter(pos[solid, 0], pos[solid, 1], s=size, c="0.6", lw=0)
-        sc = ax.scatter(pos[fluid, 0], pos[fluid, 1], s=size, c=p[fluid] / 1000, cmap="jet", lw=0)
-        fig.colorbar(sc, ax=ax, label="p [kPa]", pad=0.01)
+        sc = ax.scatter(pos[fluid, 0], pos[fluid, 1], s=size, c=p[fluid] / 1000, cmap="jet", lw=0, vmin=low, vmax=high)
+        fig.colorbar(sc, ax=ax, label="p [kPa]", pad=0.01, extend="both")
         idx = np.flatnonzero(fluid)
         if len(idx):
             sub = idx[:: max(1, len(idx) // arrows)]
-            ax.quiver(pos[sub, 0], pos[sub, 1], vel[sub, 0], vel[sub, 1], angles="xy", width=0.0015, color="k")
+            q = ax.quiver(pos[sub, 0], pos[sub, 1], vel[sub, 0], vel[sub, 1], angles="xy", scale_units="xy",
+                          scale=1.0 / per_mps, width=0.0015, color="k")
+            ax.quiverkey(q, 0.9, 1.04, 1.0, "1 m/s", labelpos="E", fontproperties={"size": 7})
         ax.set_aspect("equal")
         if view:
             ax.set_xlim(*view[0])
             ax.set_ylim(*view[1])
-        ax.set_title(f"t = {time:.3f} s (pressure {FILTER_NOTE}; arrows: velocity, subsampled)", fontsize=8)
+        ax.set_title(f"t = {time:.3f} s (particle pressures, {FILTER_NOTE.split(' (')[0]}; arrows: velocity, subsampled)",
+                     fontsize=8)
         ax.set_ylabel("y [m]")
     axes[-1, 0].set_xlabel("x [m]")
     fig.tight_layout()
