@@ -16,26 +16,19 @@ import argparse
 import sys
 from pathlib import Path
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
-from mpsfem_launch.plot import _plt, impact_periods, probe_kinds, read_case, read_probes  # noqa: E402
+from mpsfem_launch.plot import (  # noqa: E402
+    _plt, impact_periods, middle_node, probe_kinds, read_body_displacements, read_case, read_probes)
 from mpsfem_launch.wave_analysis import wave_from_case  # noqa: E402
 
 
 def mid_displacement(run: Path) -> np.ndarray:
     """(t, v) of the structure node nearest the middle of the first body, at accepted window ends."""
-    with h5py.File(run / "interface.h5", "r", swmr=True) as f:
-        windows = f["windows/tick"].shape[0]
-        tick = f["structure/result/tick"][:windows]
-        v = f["structure/result/displacement"][:windows, :, 1]
-        nodes = f["structure/nodes/position"][()]
-        body = f["structure/nodes/body"][()]
-        seconds = float(f.attrs["seconds_per_tick"])
-    mine = np.flatnonzero(body == 0)
-    node = mine[np.argmin(np.linalg.norm(nodes[mine] - nodes[mine].mean(axis=0), axis=1))]
-    return np.column_stack([tick * seconds, v[:, node]])
+    record = read_body_displacements(run / "interface.h5")
+    node = middle_node(record["nodes"], record["body"], 0)
+    return np.column_stack([record["t"], record["displacement"][:, node, 1]])
 
 
 def impacts(series: np.ndarray, periods: list[tuple[float, float]], level: float) -> tuple[np.ndarray, np.ndarray]:

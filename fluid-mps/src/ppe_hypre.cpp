@@ -353,14 +353,13 @@ class AmgCgSolver final : public PressureSolver {
     }
     const double ms_iterations = ms_since(iterations_begin);
     const double ms_per_iteration = ms_iterations / std::max(1, report.iterations);
+    // Whether the kept hierarchy went bad one solve after its build (given up on in mid-solve, or already stale).
+    bool failed_at_once = false;
     if (report.fresh_setup) {
       // After a rebuild in mid-solve the iterations left say nothing of the new hierarchy: the fewest of the
       // last hierarchy built before a solve stay the measure of a fresh one.
       if (!reuse) fresh_iterations_ = std::max(1, fresh_iterations);
-      // A kept hierarchy that went bad within one step will do so again: build one before each solve for a
-      // while (a wave tank, whose surface particles change every step: 25-30 iterations with a hierarchy one step
-      // old against 13-14 with a fresh one), then try keeping one again.
-      if (reuse && age_ == 1) build_each_step_ = kBuildEachStepFor;
+      failed_at_once = reuse && age_ == 1;
       setup_ms_ = report.ms_setup;
       lost_ms_ = 0.0;
       age_ = 0;
@@ -371,8 +370,12 @@ class AmgCgSolver final : public PressureSolver {
       const int extra = report.iterations - fresh_iterations_;
       if (extra > 0) lost_ms_ += extra * ms_per_iteration;
       stale_ = lost_ms_ > setup_ms_;
-      if (stale_ && age_ == 1) build_each_step_ = kBuildEachStepFor;
+      failed_at_once = stale_ && age_ == 1;
     }
+    // Such a hierarchy will go bad as fast again: build one before each solve for a while (a wave tank, whose
+    // surface particles change every step: 25-30 iterations with a hierarchy one step old against 13-14 with a
+    // fresh one), then try keeping one again.
+    if (failed_at_once) build_each_step_ = kBuildEachStepFor;
     report.residual = relative_residual(a, b, x);
     return report;
   }

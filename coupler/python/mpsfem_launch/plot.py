@@ -37,7 +37,8 @@ import numpy as np
 from .run import say
 from .wave_analysis import PistonWave, wave_from_case
 
-FILTER_NOTE = "no filtering (raw probe samples)"
+NO_FILTERING = "no filtering"
+FILTER_NOTE = f"{NO_FILTERING} (raw probe samples)"
 
 
 def _plt():
@@ -233,7 +234,7 @@ def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, arrows:
         if view:
             ax.set_xlim(*view[0])
             ax.set_ylim(*view[1])
-        ax.set_title(f"t = {time:.3f} s (particle pressures, {FILTER_NOTE.split(' (')[0]}; arrows: velocity, subsampled)",
+        ax.set_title(f"t = {time:.3f} s (particle pressures, {NO_FILTERING}; arrows: velocity, subsampled)",
                      fontsize=8)
         ax.set_ylabel("y [m]")
     axes[-1, 0].set_xlabel("x [m]")
@@ -263,25 +264,36 @@ def _gauges(file: Path, levels: list[dict], data: dict[str, np.ndarray], wave: P
     plt.close(fig)
 
 
-def _displacement(file: Path, interface: Path) -> bool:
+def read_body_displacements(interface: Path) -> dict | None:
+    """From a coupled run's interface.h5, at the accepted window ends: t [s], displacement (windows x nodes x 2),
+    node positions, node body index and body names; None when the recording has no structure results."""
     with h5py.File(interface, "r", swmr=True) as f:
         if "structure/result/displacement" not in f:
-            return False
+            return None
         windows = f["windows/tick"].shape[0]
-        tick = f["structure/result/tick"][:windows]
+        t = f["structure/result/tick"][:windows] * float(f.attrs["seconds_per_tick"])
         d = f["structure/result/displacement"][:windows]
-        nodes = f["structure/nodes/position"][()]
-        body = f["structure/nodes/body"][()]
-        seconds = float(f.attrs["seconds_per_tick"])
+        nodes, body = f["structure/nodes/position"][()], f["structure/nodes/body"][()]
         names = f.attrs.get("bodies", b"")
     names = (names.decode() if isinstance(names, bytes) else str(names)).split(",")
-    t = tick * seconds
+    return {"t": t, "displacement": d, "nodes": nodes, "body": body, "names": names}
+
+
+def middle_node(nodes: np.ndarray, body: np.ndarray, b: int) -> int:
+    """The node of body b nearest the mean of its nodes."""
+    mine = np.flatnonzero(body == b)
+    return int(mine[np.argmin(np.linalg.norm(nodes[mine] - nodes[mine].mean(axis=0), axis=1))])
+
+
+def _displacement(file: Path, interface: Path) -> bool:
+    record = read_body_displacements(interface)
+    if record is None:
+        return False
+    t, d, nodes, body, names = (record[k] for k in ("t", "displacement", "nodes", "body", "names"))
     plt = _plt()
     fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     for b in np.unique(body):
-        mine = np.flatnonzero(body == b)
-        middle = nodes[mine].mean(axis=0)
-        node = int(mine[np.argmin(np.linalg.norm(nodes[mine] - middle, axis=1))])
+        node = middle_node(nodes, body, b)
         label = f"{names[b] if b < len(names) else b} node {node} at x = {nodes[node, 0]:.3f} m"
         axes[0].plot(t, d[:, node, 0], label=label)
         axes[1].plot(t, d[:, node, 1], label=label)
