@@ -74,12 +74,10 @@ std::optional<Map> CoupledFluid::configure(const protocol::Message& config) {
     output_.emplace(output_dir_, scene_, case_path_, *simulation_, FluidOutput::Writing::OnCommit);
     return std::nullopt;
   }
-  const std::int64_t dt_ticks = data.integer("dt_ticks");
-  if (dt_ticks <= 0 || start % dt_ticks != 0)
-    throw protocol::ProtocolError("data.start_ticks", "= " + std::to_string(start) + ": not a whole number of fluid steps");
-  const long step = static_cast<long>(start / dt_ticks);
+  long step = 0;
   try {
-    RestartPoint point = restart_point_at_step(output_dir_, step);
+    RestartPoint point = restart_point_at_time(output_dir_, start);
+    step = point.step;
     simulation_.emplace(scene_.fluid, std::move(point.particles), point.time, point.step);
   } catch (const std::runtime_error& e) {
     throw protocol::ProtocolError("data.start_ticks", "= " + std::to_string(start) + ": cannot resume: " + e.what());

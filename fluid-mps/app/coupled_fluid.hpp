@@ -17,7 +17,8 @@ namespace mpsfem::fluid {
 class CoupledFluid : public protocol::Solver {
  public:
   // The simulation starts from the scene's particles; its output is opened at CONFIG, which may resume the
-  // run at a window end from the snapshot of that step in `output` (protocol/SPEC.md, start_ticks).
+  // run at a window end from the snapshot taken then in `output` (protocol/SPEC.md, start_ticks), with the
+  // time step that CONFIG gives, which may differ from the one the run stopped with.
   CoupledFluid(const Scene& scene, std::string case_path, std::filesystem::path output);
 
   protocol::Map hello() override;

@@ -7,6 +7,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
@@ -78,6 +79,17 @@ RestartPoint read_snapshot(const fs::path& path) {
   return point;
 }
 
+// Snapshots cut short by a kill are expected while looking for a restart point: HDF5 should not print their errors.
+struct QuietHdf5Errors {
+  H5E_auto2_t handler = nullptr;
+  void* data = nullptr;
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, handler, data); }
+};
+
 }  // namespace
 
 std::optional<RestartPoint> latest_restart_point(const fs::path& output) {
@@ -86,10 +98,7 @@ std::optional<RestartPoint> latest_restart_point(const fs::path& output) {
     for (const auto& entry : fs::directory_iterator(output / "snapshots"))
       if (entry.path().extension() == ".h5") snapshots.push_back(entry.path());
   std::sort(snapshots.rbegin(), snapshots.rend());  // step_NNNNNN.h5: newest first
-  H5E_auto2_t handler = nullptr;
-  void* data = nullptr;
-  H5Eget_auto2(H5E_DEFAULT, &handler, &data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // a broken snapshot is expected, not an error to print
+  const QuietHdf5Errors quiet;
   std::optional<RestartPoint> found;
   for (const fs::path& path : snapshots) {
     try {
@@ -98,14 +107,24 @@ std::optional<RestartPoint> latest_restart_point(const fs::path& output) {
     } catch (const std::exception&) {
     }
   }
-  H5Eset_auto2(H5E_DEFAULT, handler, data);
   return found;
 }
 
-RestartPoint restart_point_at_step(const fs::path& output, long step) {
-  const fs::path path = output / "snapshots" / fmt::format("step_{:06d}.h5", step);
-  if (!fs::exists(path)) throw std::runtime_error(path.string() + ": no snapshot of step " + std::to_string(step));
-  return read_snapshot(path);
+RestartPoint restart_point_at_time(const fs::path& output, std::int64_t ticks) {
+  const fs::path folder = output / "snapshots";
+  const QuietHdf5Errors quiet;
+  if (fs::is_directory(folder))
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (entry.path().extension() != ".h5") continue;
+      double time = 0.0;
+      try {
+        time = snapshot_time_and_count(entry.path()).first;
+      } catch (const std::runtime_error&) {
+        continue;  // cut short by a kill: not a restart point
+      }
+      if (std::llround(time * 1e9) == ticks) return read_snapshot(entry.path());
+    }
+  throw std::runtime_error(fmt::format("{}: no snapshot at t = {:.9g} s", folder.string(), ticks * 1e-9));
 }
 
 std::pair<double, std::size_t> snapshot_time_and_count(const fs::path& path) {

@@ -6,6 +6,7 @@
 
 #include "mpsfem/fluid/particles.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -23,9 +24,10 @@ struct RestartPoint {
 // The latest complete snapshot in DIR/snapshots, or nothing when there is none.
 std::optional<RestartPoint> latest_restart_point(const std::filesystem::path& output);
 
-// The snapshot of `step` in DIR/snapshots (a coupled run resumed at a window end); throws naming the file
-// when it is missing or cannot be read whole.
-RestartPoint restart_point_at_step(const std::filesystem::path& output, long step);
+// The snapshot in DIR/snapshots taken at `ticks` (ns; a coupled run resumed at a window end). Found by its
+// time, not its step number, so that a run may go on with another time step than the one it stopped with.
+// Throws naming the folder when there is none, or the file when it cannot be read whole.
+RestartPoint restart_point_at_time(const std::filesystem::path& output, std::int64_t ticks);
 
 // Time and particle count of a snapshot on disk (a resumed run lists the earlier ones again for ParaView).
 std::pair<double, std::size_t> snapshot_time_and_count(const std::filesystem::path& file);

@@ -95,6 +95,26 @@ class CoupledWindow : public testing::Test {
 
   bool has_snapshot(long step) const { return fs::exists(dir_ / "snapshots" / snapshot_name(step)); }
 
+  // The same run in another folder, stopped after window 2 (its last snapshot: step 6, the end of window 2).
+  fs::path stopped_after_two_windows() const {
+    const fs::path stopped = dir_.string() + "_stopped";
+    fs::remove_all(stopped);
+    CoupledFluid first(scene_, "coupled_window.toml", stopped);
+    first.hello();
+    first.configure(message(protocol::Type::Config, {{"dt", kDt}}));
+    for (int window = 0; window < 2; ++window) {
+      if (window > 0) first.accept_window();
+      first.begin_window();
+      FloatArray velocity = FloatArray::zeros(rest_.shape);
+      for (std::size_t k = 0; k < rest_.rows(); ++k) velocity.at(k, 1) = 0.02 * window;
+      const protocol::Message advance = message(protocol::Type::Advance, {{"position", rest_}, {"velocity", velocity}});
+      for (int s = 0; s < kSubsteps; ++s) first.advance(advance);
+    }
+    first.accept_window();
+    first.finish();
+    return stopped;
+  }
+
   const fs::path dir_ = empty_directory();
   const Scene scene_ = read_case();
   std::optional<CoupledFluid> fluid_{std::in_place, scene_, "coupled_window.toml", dir_};  // reset(): fluid.h5 closed
@@ -150,23 +170,7 @@ TEST_F(CoupledWindow, AResumedRunGoesOnFromTheSnapshotAtItsStart) {
   fluid_->accept_window();
   fluid_->finish();
   fluid_.reset();
-  const fs::path stopped = dir_.string() + "_stopped";  // the same run, stopped after window 2
-  fs::remove_all(stopped);
-  {
-    CoupledFluid first(scene_, "coupled_window.toml", stopped);
-    first.hello();
-    first.configure(message(protocol::Type::Config, {{"dt", kDt}}));
-    for (int window = 0; window < 2; ++window) {
-      if (window > 0) first.accept_window();
-      first.begin_window();
-      FloatArray velocity = FloatArray::zeros(rest_.shape);
-      for (std::size_t k = 0; k < rest_.rows(); ++k) velocity.at(k, 1) = 0.02 * window;
-      const protocol::Message advance = message(protocol::Type::Advance, {{"position", rest_}, {"velocity", velocity}});
-      for (int s = 0; s < kSubsteps; ++s) first.advance(advance);
-    }
-    first.accept_window();
-    first.finish();  // the last step's snapshot: step 6, the end of window 2
-  }
+  const fs::path stopped = stopped_after_two_windows();
   fluid_.emplace(scene_, "coupled_window.toml", stopped);
   fluid_->hello();
   fluid_->configure(message(protocol::Type::Config, {{"dt", kDt}, {"dt_ticks", kDtTicks}, {"start_ticks", 2 * kSubsteps * kDtTicks}}));
@@ -183,13 +187,36 @@ TEST_F(CoupledWindow, AResumedRunGoesOnFromTheSnapshotAtItsStart) {
   for (std::size_t k = 0; k < steps.size(); ++k) EXPECT_NEAR(steps[k][0], (k + 1) * kDt, 1e-12);
 }
 
+// A user may go on with a finer step through an impact: the restart snapshot is found by its time, and the
+// steps after it are taken with CONFIG's dt.
+TEST_F(CoupledWindow, AResumedRunMayGoOnWithAnotherTimeStep) {
+  const fs::path stopped = stopped_after_two_windows();
+  constexpr std::int64_t kHalfStepTicks = 250'000;
+  fluid_.emplace(scene_, "coupled_window.toml", stopped);
+  fluid_->hello();
+  fluid_->configure(message(protocol::Type::Config,
+                            {{"dt", kDt / 2}, {"dt_ticks", kHalfStepTicks}, {"start_ticks", 2 * kSubsteps * 2 * kHalfStepTicks}}));
+  fluid_->begin_window();
+  run_window(0.04);
+  fluid_->accept_window();
+  fluid_->finish();
+  fluid_.reset();
+  const auto steps = read_rows(stopped / "fluid.h5", "steps");
+  ASSERT_EQ(steps.size(), 3u * kSubsteps);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const double expected = k < 2 * kSubsteps ? (k + 1) * kDt : 2 * kSubsteps * kDt + (k + 1 - 2 * kSubsteps) * kDt / 2;
+    EXPECT_NEAR(steps[k][0], expected, 1e-12) << k;
+    EXPECT_NEAR(steps[k][1], k < 2 * kSubsteps ? kDt : kDt / 2, 1e-15) << k;
+  }
+}
+
 TEST_F(CoupledWindow, ResumingWithoutASnapshotThereIsRefused) {
   try {
     CoupledFluid other(scene_, "coupled_window.toml", dir_.string() + "_none");
     other.configure(message(protocol::Type::Config, {{"dt", kDt}, {"dt_ticks", 500'000}, {"start_ticks", 1'500'000}}));
     FAIL() << "resumed";
   } catch (const protocol::ProtocolError& e) {
-    EXPECT_NE(std::string(e.what()).find("no snapshot of step 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no snapshot at t = 0.0015 s"), std::string::npos) << e.what();
   }
 }
 

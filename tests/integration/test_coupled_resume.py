@@ -6,12 +6,15 @@ The case: the coarse hydrostatic plate of test_hydrostatic_plate.py (implicit co
 fem-beam), 0.06 s whole, and 0.03 s then resumed to 0.06 s. Up to the restart point the
 resumed run's records are the stopped run's, bit for bit (cg-ic: deterministic); after it the interface's history
 must agree with the whole run's to the coupling tolerance, every window must appear once, and the fluid's steps and
-the structure's rows must follow on without a gap or a repeat. About 40 s.
+the structure's rows must follow on without a gap or a repeat. A third run goes on from the same restart point
+with half the time step (a user's fine step through an impact): its steps after the restart point are the finer
+ones, and its plate follows the whole run's. About 60 s.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -23,6 +26,7 @@ import pytest
 from coupled_runs import ROOT, launch, open_recording, write_case
 
 END, STOP = 0.06, 0.03
+FINER_DT = 2.5e-4  # the third run goes on from STOP with half the time step
 
 
 def plate_case(end: float) -> dict:
@@ -40,21 +44,29 @@ def resume(case_file, output):
                           capture_output=True, text=True, timeout=600, env=dict(os.environ))
 
 
+def resumed_from(stopped, output, case: dict, name: str):
+    shutil.copytree(stopped, output)
+    resumed = resume(write_case(output.parent / f"{name}.toml", case), output)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"resuming at t = {STOP:g} s" in resumed.stderr, resumed.stderr
+    return output
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("coupled_resume")
     whole = launch(write_case(tmp / "whole.toml", plate_case(END)), tmp / "whole", timeout=600)
     assert whole.returncode == 0, whole.stderr
-    stopped = launch(write_case(tmp / "stopped.toml", plate_case(STOP)), tmp / "resumed", timeout=600)
+    stopped = launch(write_case(tmp / "stopped.toml", plate_case(STOP)), tmp / "stopped", timeout=600)
     assert stopped.returncode == 0, stopped.stderr
-    resumed = resume(write_case(tmp / "resumed.toml", plate_case(END)), tmp / "resumed")
-    assert resumed.returncode == 0, resumed.stderr
-    assert f"resuming at t = {STOP:g} s" in resumed.stderr, resumed.stderr
-    return tmp / "whole", tmp / "resumed"
+    finer = plate_case(END)
+    finer["time"]["dt"] = FINER_DT
+    return (tmp / "whole", resumed_from(tmp / "stopped", tmp / "resumed", plate_case(END), "resumed"),
+            resumed_from(tmp / "stopped", tmp / "finer", finer, "finer"))
 
 
 def test_the_resumed_run_ends_where_the_whole_run_ends(runs):
-    whole, resumed = runs
+    whole, resumed, _ = runs
     with open_recording(whole) as f:
         ticks, deflection = f["structure/result/tick"][()], f["structure/result/displacement"][:, :, 1]
     with open_recording(resumed) as f:
@@ -72,9 +84,35 @@ def test_the_resumed_run_ends_where_the_whole_run_ends(runs):
 
 
 def test_the_solvers_outputs_follow_on(runs):
-    whole, resumed = runs
+    whole, resumed, _ = runs
     with h5py.File(resumed / "structure.h5", "r") as f, h5py.File(whole / "structure.h5", "r") as g:
         np.testing.assert_array_equal(f["structure/tick"][()], g["structure/tick"][()])
     with h5py.File(resumed / "fluid.h5", "r") as f, h5py.File(whole / "fluid.h5", "r") as g:
         np.testing.assert_allclose(f["steps"][:, 0], g["steps"][:, 0], rtol=0, atol=1e-12)
     assert not list(resumed.glob("*.before-resume"))
+
+
+def test_a_run_may_go_on_with_a_finer_time_step(runs):
+    whole, _, finer = runs
+    with h5py.File(finer / "fluid.h5", "r") as f:
+        time, dt = f["steps"][:, 0], f["steps"][:, 1]
+    before = time <= STOP + 1e-12
+    np.testing.assert_allclose(dt[before], 5e-4, rtol=1e-12)
+    np.testing.assert_allclose(dt[~before], FINER_DT, rtol=1e-12)
+    assert np.count_nonzero(~before) == round((END - STOP) / FINER_DT) and abs(time[-1] - END) < 1e-12
+    with h5py.File(finer / "structure.h5", "r") as f:
+        ticks = f["structure/tick"][()]
+    window = round(4 * FINER_DT * 1e9)
+    np.testing.assert_array_equal(np.diff(ticks[ticks >= round(STOP * 1e9)]), window)
+    # The plate rings under the sudden load (test_hydrostatic_plate.py); with half the step after 0.03 s its
+    # deflection follows the whole run's. Measured: within 1.1% of the largest deflection.
+    with open_recording(whole) as f:
+        whole_ticks, deflection = f["structure/result/tick"][()], f["structure/result/displacement"][:, :, 1]
+    with open_recording(finer) as f:
+        finer_ticks, finer_deflection = f["structure/result/tick"][()], f["structure/result/displacement"][:, :, 1]
+    common = np.intersect1d(whole_ticks, finer_ticks)
+    a = deflection[np.searchsorted(whole_ticks, common)]
+    b = finer_deflection[np.searchsorted(finer_ticks, common)]
+    difference, scale = np.max(np.abs(a - b)), np.max(np.abs(deflection))
+    print(f"finer dt: largest difference {difference:.3e} m against {scale:.3e} m")
+    assert difference < 0.03 * scale, f"largest difference {difference:.3e} m against {scale:.3e} m"

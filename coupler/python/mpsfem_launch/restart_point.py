@@ -1,7 +1,7 @@
 """Where a coupled run that was cut short can go on: the latest window end at which every process saved its state.
 
-- the fluid: a complete particle snapshot of that step (`snapshots/step_NNNNNN.h5`, written once its window was
-  accepted);
+- the fluid: a complete particle snapshot taken then (`snapshots/step_NNNNNN.h5`, written once its window was
+  accepted; found by its time, so the run may go on with another time step or k than it stopped with);
 - the structure: a row of `structure.h5` at that tick (fem-beam writes every accepted step, each a restart point);
 - the coupler: the window in `interface.h5` (`windows/tick`).
 
@@ -27,27 +27,27 @@ def _ticks(file: Path, dataset: str) -> set[int]:
         return set()
 
 
-def _snapshot_steps(output: Path) -> set[int]:
-    """Steps of the snapshots that read back whole (a kill can cut the last one short)."""
-    steps = set()
+def _snapshot_ticks(output: Path) -> set[int]:
+    """Times (ticks) of the snapshots that read back whole (a kill can cut the last one short)."""
+    ticks = set()
     for path in (output / "snapshots").glob("step_*.h5"):
         try:
             with h5py.File(path, "r") as f:
                 if all(name in f for name in ("position", "velocity", "pressure", "kind", "id")):
-                    steps.add(int(f.attrs["step"]))
+                    ticks.add(int(round(float(f.attrs["time"]) / SECONDS_PER_TICK)))
         except (OSError, KeyError, ValueError):
             continue
-    return steps
+    return ticks
 
 
 def common_restart_tick(case_file: Path, output: Path) -> int:
-    """The latest window end (ticks) where the fluid, the structure and the coupler all have the run's state;
-    0 when there is none."""
+    """The latest end of one of the case's windows (ticks) where the fluid, the structure and the coupler all have
+    the run's state; 0 when there is none."""
     with open(case_file, "rb") as f:
         case = tomllib.load(f)
     dt_ticks = int(round(float(case["time"]["dt"]) / SECONDS_PER_TICK))
     window_ticks = dt_ticks * int(case.get("coupling", {}).get("substeps", 1))
-    fluid = {step * dt_ticks for step in _snapshot_steps(output)}
-    common = fluid & _ticks(output / "structure.h5", "structure/tick") & _ticks(output / "interface.h5", "windows/tick")
+    structure, coupler = _ticks(output / "structure.h5", "structure/tick"), _ticks(output / "interface.h5", "windows/tick")
+    common = _snapshot_ticks(output) & structure & coupler
     at_window_ends = [t for t in common if t > 0 and t % window_ticks == 0]
     return int(np.max(at_window_ends)) if at_window_ends else 0
