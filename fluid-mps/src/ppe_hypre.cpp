@@ -14,7 +14,7 @@
 //    half the smoothing of symmetric Gauss-Seidel on both legs, for at most one more iteration;
 //  - the hierarchy is kept across steps while it stays good: the matrix changes slowly, a V-cycle of an
 //    earlier matrix is still a fixed SPD preconditioner of the current one. It is mapped onto the current
-//    unknowns by the ids of set_unknown_ids() (unknowns that are new get a Jacobi step), or without ids
+//    unknowns by the ids of set_unknown_ids() (unknowns that are new get coupled Jacobi steps), or without ids
 //    kept only while the dimension and a sample of the matrix rows are unchanged; it is rebuilt when
 //    the iterations it costs beyond those of its best solve add up to more than its set-up took, and built
 //    before every solve for a while where even one step made it too costly.
@@ -330,7 +330,7 @@ class AmgCgSolver final : public PressureSolver {
     const bool reuse = hierarchy_ && !stale_ && keep_mode && (have_ids ? map_by_ids() : same_numbering(a));
     if (!reuse) rebuild(a, have_ids);
     age_ = reuse ? age_ + 1 : 0;
-    if (!identity_map_) diagonal_ = a.diagonal();  // for the Jacobi step on new unknowns
+    if (!identity_map_) diagonal_ = a.diagonal();  // for the Jacobi steps on new unknowns
     report.ms_setup = ms_since(begin);
     report.fresh_setup = !reuse;
 
@@ -414,17 +414,17 @@ class AmgCgSolver final : public PressureSolver {
     if (slot_of_id_.empty()) return false;  // built without ids
     const std::size_t n = next_ids_.size();
     old_of_new_.resize(n);
-    std::size_t unmapped = 0;
+    new_unknowns_.clear();
     identity_map_ = n == static_cast<std::size_t>(hierarchy_->size());
     for (std::size_t k = 0; k < n; ++k) {
       const std::int64_t id = next_ids_[k];
       const int old = id >= 0 && static_cast<std::size_t>(id) < slot_of_id_.size() ? slot_of_id_[id] : -1;
       old_of_new_[k] = old;
-      unmapped += old < 0;
+      if (old < 0) new_unknowns_.push_back(static_cast<int>(k));
       identity_map_ = identity_map_ && old == static_cast<int>(k);
     }
-    // Each new unknown only gets a Jacobi step: past 5% of them the hierarchy is no longer worth it.
-    return unmapped * 20 <= n;
+    // Each new unknown only gets Jacobi steps: past 5% of them the hierarchy is no longer worth it.
+    return new_unknowns_.size() * 20 <= n;
   }
 
   // Without ids: the same dimension and, on the sampled rows, nearly the same entries. A reordering of the
@@ -458,8 +458,13 @@ class AmgCgSolver final : public PressureSolver {
     return true;
   }
 
-  // z = M r: the V-cycle on the unknowns the hierarchy knows, a Jacobi step on the others.
-  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  // z = M r: the V-cycle on the unknowns the hierarchy knows; on the new ones (a wave tank's surface particles
+  // that became interior: about 0.2% of the unknowns per step) a Jacobi step before it and one after it, each
+  // coupled to the neighbours through the rows of A (symmetric multiplicative Schwarz: M stays SPD, as the
+  // diagonal dominance of A makes 2 D - A positive on them). Measured on the rigid plate at l0 = 0.015 m, 150
+  // steps from t = 3.3 s: with uncoupled Jacobi steps a one-step-old hierarchy took 20-22 iterations against 13
+  // with a fresh one, so one was built every other step; coupled, 15-18, and one is built every 10-15 steps.
+  void precondition(const SparseMatrix& a, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
     double* in = hierarchy_->rhs();
     const int n = static_cast<int>(r.size());
     if (identity_map_) {
@@ -468,12 +473,26 @@ class AmgCgSolver final : public PressureSolver {
       std::memcpy(z.data(), hierarchy_->solution(), sizeof(double) * static_cast<std::size_t>(n));
       return;
     }
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    const double* value = a.valuePtr();
     std::memset(in, 0, sizeof(double) * static_cast<std::size_t>(hierarchy_->size()));
     for (int k = 0; k < n; ++k)
       if (old_of_new_[k] >= 0) in[old_of_new_[k]] = r[k];
+    for (int j : new_unknowns_) {  // before: z_N = D^-1 r_N, and the known unknowns see it (A symmetric)
+      z[j] = r[j] / diagonal_[j];
+      for (int e = outer[j]; e < outer[j + 1]; ++e)
+        if (old_of_new_[inner[e]] >= 0) in[old_of_new_[inner[e]]] -= value[e] * z[j];
+    }
     hierarchy_->apply();
     const double* out = hierarchy_->solution();
-    for (int k = 0; k < n; ++k) z[k] = old_of_new_[k] >= 0 ? out[old_of_new_[k]] : r[k] / diagonal_[k];
+    for (int k = 0; k < n; ++k)
+      if (old_of_new_[k] >= 0) z[k] = out[old_of_new_[k]];
+    for (int j : new_unknowns_) {  // after: z_N += D^-1 (r - A z)_N
+      double row = 0.0;
+      for (int e = outer[j]; e < outer[j + 1]; ++e) row += value[e] * z[inner[e]];
+      z[j] += (r[j] - row) / diagonal_[j];
+    }
   }
 
   // Preconditioned CG from x to |b - A x| <= tolerance |b| (checked on the recurrence residual, then on the
@@ -492,7 +511,7 @@ class AmgCgSolver final : public PressureSolver {
       r_ = b - r_;
       if (r_.squaredNorm() <= bound) return true;
       if (iterations >= limit) return false;
-      precondition(r_, z_);
+      precondition(a, r_, z_);
       p_ = z_;
       double rz = r_.dot(z_);
       while (iterations < limit) {
@@ -502,7 +521,7 @@ class AmgCgSolver final : public PressureSolver {
         r_ -= alpha * q_;
         ++iterations;
         if (r_.squaredNorm() <= bound) break;
-        precondition(r_, z_);
+        precondition(a, r_, z_);
         const double rz_next = r_.dot(z_);
         p_ = z_ + (rz_next / rz) * p_;
         rz = rz_next;
@@ -528,6 +547,7 @@ class AmgCgSolver final : public PressureSolver {
   bool have_next_ids_ = false;
   std::vector<int> slot_of_id_;  // id -> unknown of the hierarchy, -1 for none
   std::vector<int> old_of_new_;  // unknown of this system -> unknown of the hierarchy, -1 for none
+  std::vector<int> new_unknowns_;  // those of this system with none
   bool identity_map_ = true;
   std::vector<int> sampled_rows_;
   std::vector<std::vector<int>> sampled_columns_;

@@ -125,6 +125,47 @@ TEST(PressureSolvers, AmgBuildsBeforeEachSolveWhereAKeptHierarchyFailsAtOnce) {
     EXPECT_LE(reports[s].iterations, fresh + 2) << "solve " << s;
   }
 }
+
+// The 5-point Laplacian of the points of an n x n grid below row `rows` (p = 0 above and around), numbered row
+// by row; ids are the grid indices.
+std::pair<SparseMatrix, std::vector<std::int64_t>> grid_laplacian(int n, int rows) {
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int k = i * n + j;
+      entries.emplace_back(k, k, 4.0);
+      if (i > 0) entries.emplace_back(k, k - n, -1.0);
+      if (i + 1 < rows) entries.emplace_back(k, k + n, -1.0);
+      if (j > 0) entries.emplace_back(k, k - 1, -1.0);
+      if (j + 1 < n) entries.emplace_back(k, k + 1, -1.0);
+    }
+  SparseMatrix a(rows * n, rows * n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(rows * n));
+  std::iota(ids.begin(), ids.end(), 0);
+  return {a, ids};
+}
+
+// A free surface that rises by a row between two steps: the kept hierarchy knows none of that row's unknowns
+// (1.7% of them). With coupled Jacobi steps on them it costs no more than 2 iterations beyond a fresh one's
+// (measured: 15, as the fresh one; with uncoupled Jacobi steps 25).
+TEST(PressureSolvers, AmgKeepsItsHierarchyWhereTheSurfaceRises) {
+  constexpr int n = 60;
+  auto kept = make_pressure_solver("cg-amg", 1e-8, 1000), fresh = make_pressure_solver("cg-amg", 1e-8, 1000);
+  auto solve = [](PressureSolver& solver, const std::pair<SparseMatrix, std::vector<std::int64_t>>& system) {
+    const Eigen::VectorXd b = Eigen::VectorXd::Ones(system.first.rows());
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(system.first.rows());
+    solver.set_unknown_ids(system.second);
+    const SolveReport report = solver.solve(system.first, b, x);
+    EXPECT_LT((b - system.first * x).norm(), 1e-7 * b.norm());
+    return report;
+  };
+  solve(*kept, grid_laplacian(n, n - 1));
+  const auto risen = grid_laplacian(n, n);
+  const SolveReport with_kept = solve(*kept, risen), with_fresh = solve(*fresh, risen);
+  EXPECT_FALSE(with_kept.fresh_setup);
+  EXPECT_LE(with_kept.iterations, with_fresh.iterations + 2) << "fresh: " << with_fresh.iterations;
+}
 #endif
 
 }  // namespace
