@@ -372,9 +372,9 @@ class AmgCgSolver final : public PressureSolver {
       stale_ = lost_ms_ > setup_ms_;
       failed_at_once = stale_ && age_ == 1;
     }
-    // Such a hierarchy will go bad as fast again: build one before each solve for a while (a wave tank, whose
-    // surface particles change every step: 25-30 iterations with a hierarchy one step old against 13-14 with a
-    // fresh one), then try keeping one again.
+    // Such a hierarchy will go bad as fast again: build one before each solve for a while, then try keeping one
+    // again. (A wave tank, whose surface particles change every step, did this before its new unknowns got
+    // coupled Jacobi steps: 20-30 iterations with a hierarchy one step old against 13-14 with a fresh one.)
     if (failed_at_once) build_each_step_ = kBuildEachStepFor;
     report.residual = relative_residual(a, b, x);
     return report;
