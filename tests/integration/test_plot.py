@@ -13,6 +13,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 import tomli_w
 
@@ -70,3 +71,19 @@ def test_plot_of_a_coupled_run_draws_the_mid_body_displacement(tmp_path):
                             capture_output=True, text=True, timeout=120, env=dict(os.environ))
     assert result.returncode == 0, result.stderr
     assert (tmp_path / "displacement.png").stat().st_size > 10_000
+
+
+def test_snapshots_draw_the_structure_displaced_at_the_nearest_window_magnified_by_a_power_of_ten():
+    from mpsfem_launch.plot import displaced_bodies
+
+    nodes = np.column_stack([np.linspace(3.5, 4.5, 5), np.full(5, 1.125)])
+    t = np.array([5.0, 5.002, 5.004])
+    displacement = np.zeros((3, 5, 2))
+    displacement[1, 2, 1] = 0.004  # the middle node up 4 mm at 5.002 s
+    displacement[2, 2, 1] = -0.001
+    record = {"t": t, "displacement": displacement, "nodes": nodes, "body": np.zeros(5, dtype=int)}
+    lines, scale = displaced_bodies(record, [5.0021, 5.0039])
+    assert scale == 10  # 0.05 m / 4 mm = 12.5, down to a power of ten
+    np.testing.assert_allclose(lines[0][0][2], [4.0, 1.165])  # 1.125 + 10 * 0.004, the window at 5.002 s
+    np.testing.assert_allclose(lines[1][0][2], [4.0, 1.115])  # the window at 5.004 s
+    np.testing.assert_allclose(lines[1][0][0], nodes[0])

@@ -15,7 +15,8 @@ RUN/interface.h5. Writes what the run has data for:
 - snapshots.png: particle snapshots coloured by pressure (every fluid particle a dot, wall and dummy
   particles grey, velocity arrows on a subsample), at the snapshots nearest the given times, or else the
   snapshot nearest the largest pressure on the impact probe (p6) after t_s and its two neighbours; zoomed on
-  the first [[bodies]] plate when there is one.
+  the first [[bodies]] plate when there is one. In a coupled run the structure's nodes are drawn too, displaced
+  as at the nearest window end and magnified by a power of ten (written in the legend).
 - gauges.png: level probes' elevation eta = level - d, with the linear (Biesel) and second-order Stokes
   elevation at the gauge when there is a [wavemaker] (wave_analysis.PistonWave: eta = H/2 cos(k x - w t)
   faded in with the paddle's ramp, the fade travelling at c_g).
@@ -199,9 +200,26 @@ def _view(case: dict) -> tuple[tuple[float, float], tuple[float, float]] | None:
     return (min(x0, x1) - 0.4, max(x0, x1) + 0.4), (min(y0, y1) - 0.35, max(y0, y1) + 0.15)
 
 
-def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, arrows: int = 400) -> None:
+def displaced_bodies(record: dict, times: list[float]) -> tuple[list[list[np.ndarray]], float]:
+    """Per time, each body's nodes displaced as at the nearest window end, the displacement magnified so that its
+    largest over the times is one tenth of the view's height (0.05 m); and the magnification."""
+    windows = [int(np.argmin(np.abs(record["t"] - t))) for t in times]
+    largest = max(float(np.max(np.abs(record["displacement"][w]))) for w in windows)
+    scale = 10 ** math.floor(math.log10(0.05 / largest)) if largest > 0 else 1.0
+    nodes, body = record["nodes"], record["body"]
+    lines = []
+    for w in windows:
+        moved = nodes + scale * record["displacement"][w]
+        lines.append([moved[np.flatnonzero(body == b)] for b in np.unique(body)])
+    return lines, scale
+
+
+def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, bodies: dict | None = None,
+               arrows: int = 400) -> None:
     """One panel per snapshot, all on one pressure colour scale (0.5th to 99.5th percentile of the fluid particles
-    shown, so that a single spiking particle does not wash the others out) and one arrow scale (a key gives 1 m/s)."""
+    shown, so that a single spiking particle does not wash the others out) and one arrow scale (a key gives 1 m/s).
+    With a coupled run's body displacements (read_body_displacements), each flexible body's nodes are drawn
+    displaced as at the nearest window end, magnified (a plate's millimetres would not show at the panel's scale)."""
     plt = _plt()
     view = _view(case)
     n = len(chosen)
@@ -218,8 +236,9 @@ def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, arrows:
     low, high = np.percentile(shown, [0.5, 99.5]) if len(shown) else (0.0, 1.0)
     width = (view[0][1] - view[0][0]) if view else float(case.get("tank", {}).get("width", 1.0))
     per_mps = 0.04 * width  # the arrow length of 1 m/s, in plot units (m)
+    lines, scale = displaced_bodies(bodies, [time for time, _ in chosen]) if bodies else ([[]] * n, 1.0)
     fig, axes = plt.subplots(n, 1, figsize=(10, 0.6 + (3.2 if view else 2.6) * n), squeeze=False)
-    for ax, (time, pos, vel, p, fluid, solid) in zip(axes[:, 0], frames):
+    for ax, (time, pos, vel, p, fluid, solid), centrelines in zip(axes[:, 0], frames, lines):
         size = 4 if view else 0.5
         ax.scatter(pos[solid, 0], pos[solid, 1], s=size, c="0.6", lw=0)
         sc = ax.scatter(pos[fluid, 0], pos[fluid, 1], s=size, c=p[fluid] / 1000, cmap="jet", lw=0, vmin=low, vmax=high)
@@ -230,6 +249,11 @@ def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, arrows:
             q = ax.quiver(pos[sub, 0], pos[sub, 1], vel[sub, 0], vel[sub, 1], angles="xy", scale_units="xy",
                           scale=1.0 / per_mps, width=0.0015, color="k")
             ax.quiverkey(q, 0.9, 1.04, 1.0, "1 m/s", labelpos="E", fontproperties={"size": 7})
+        for k, line in enumerate(centrelines):
+            ax.plot(line[:, 0], line[:, 1], color="m", lw=1.2,
+                    label=f"structure nodes, displacement x {scale:g}" if k == 0 else None)
+        if centrelines:
+            ax.legend(fontsize=7, loc="lower right")
         ax.set_aspect("equal")
         if view:
             ax.set_xlim(*view[0])
@@ -340,7 +364,8 @@ def plot_run(run: Path, out: Path | None = None, times: list[float] | None = Non
     snaps = snapshot_times(run) if (run / "snapshots").is_dir() else []
     if snaps:
         chosen = choose_snapshots(snaps, times, data.get(impact_probe), after)
-        _snapshots(out / "snapshots.png", chosen, case)
+        bodies = read_body_displacements(run / "interface.h5") if (run / "interface.h5").exists() else None
+        _snapshots(out / "snapshots.png", chosen, case, bodies)
         written.append("snapshots.png")
     if levels:
         depth = wave.depth if wave is not None else 0.0
