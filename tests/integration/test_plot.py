@@ -64,13 +64,20 @@ def test_plot_writes_the_figures_and_the_peak_pressures(tmp_path):
 
 
 def test_plot_of_a_coupled_run_draws_the_mid_body_displacement(tmp_path):
-    demo = ROOT / "runs" / "demo"
-    if not (demo / "interface.h5").exists():
-        pytest.skip("no demo run to plot (./mpsfem run makes one)")
-    result = subprocess.run([sys.executable, "-m", "mpsfem_launch", "plot", str(demo), "--out", str(tmp_path)],
-                            capture_output=True, text=True, timeout=120, env=dict(os.environ))
+    from coupled_runs import demo_case, launch, write_case
+    from mpsfem_launch.plot import middle_node, read_body_displacements
+
+    run = launch(write_case(tmp_path / "demo.toml", demo_case(time={"end": 0.2, "dt": 1e-3})), tmp_path / "demo")
+    assert run.returncode == 0, run.stderr
+    result = subprocess.run([sys.executable, "-m", "mpsfem_launch", "plot", str(tmp_path / "demo"), "--out",
+                             str(tmp_path / "plots")], capture_output=True, text=True, timeout=120, env=dict(os.environ))
     assert result.returncode == 0, result.stderr
-    assert (tmp_path / "displacement.png").stat().st_size > 10_000
+    assert (tmp_path / "plots" / "displacement.png").stat().st_size > 10_000
+    # The curve is that of the node nearest the middle of the 1 m plate, at every accepted window end.
+    record = read_body_displacements(tmp_path / "demo" / "interface.h5")
+    node = middle_node(record["nodes"], record["body"], 0)
+    assert abs(record["nodes"][node, 0] - record["nodes"][:, 0].mean()) <= 0.005 + 1e-12
+    assert len(record["t"]) == 41 and abs(record["t"][-1] - 0.2) < 1e-9  # t = 0, then 40 windows of 5 ms
 
 
 def test_snapshots_draw_the_structure_displaced_at_the_nearest_window_magnified_by_a_power_of_ten():
