@@ -1,11 +1,13 @@
 """The flexible plate beside the rigid one (paper section 3.3, Fig. 16): mid-plate displacement and the pressure at
 one probe, with per-period peak and impact duration.
 
-    python docs/results/flexible_vs_rigid.py RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1]
+    python docs/results/flexible_vs_rigid.py RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1] \
+        [--windows T0:T1,T0:T1,...]
 
 RIGID_RUN: a fluid-only plate run (fluid.h5); FLEXIBLE_RUN: the coupled run of the same scene (fluid.h5 and
 interface.h5). Impact periods are those of `./mpsfem plot` (coupler/python/mpsfem_launch/plot.py), taken over
-the time both runs cover. Per period: the peak pressure at the probe (raw samples, no filtering) and the impact
+the time both runs cover, or with --windows the given time windows, one impact each (runs that cover only the first
+impacts, while the wave is still ramping in). Per period: the peak pressure at the probe (raw samples, no filtering) and the impact
 duration, the length of the stretch around the peak over which the pressure stays above --level times that
 peak (default 0.1). Writes PREFIX.png (displacement and pressure histories) and PREFIX.md (the table), and
 prints the table."""
@@ -56,6 +58,7 @@ def main() -> int:
     parser.add_argument("--out", type=Path, required=True, help="PREFIX: writes PREFIX.png and PREFIX.md")
     parser.add_argument("--probe", default="p6")
     parser.add_argument("--level", type=float, default=0.1, help="fraction of the peak that bounds an impact")
+    parser.add_argument("--windows", help="T0:T1,T0:T1,...: one impact per window [s], instead of the wave periods")
     args = parser.parse_args()
     case = read_case(args.flexible)
     wave = wave_from_case(case)
@@ -64,10 +67,17 @@ def main() -> int:
     x_lead = min(float(p["at"][0]) for p in pressures)
     end = min(float(r[args.probe][-1, 0]) for r in runs.values())
     common = {name: r[args.probe][r[args.probe][:, 0] <= end] for name, r in runs.items()}
-    periods = impact_periods([common["rigid"], common["flexible"]], wave, x_lead)
+    if args.windows is None:
+        periods = impact_periods([common["rigid"], common["flexible"]], wave, x_lead)
+    else:
+        periods = [tuple(float(v) for v in w.split(":")) for w in args.windows.split(",")]
+        late = [w for w in periods if w[1] > end + 1e-9]
+        if late:
+            sys.exit(f"--windows: {late[0][0]:g}:{late[0][1]:g} ends after {end:g} s, where one of the runs ends")
+    kind = "given windows" if args.windows else "impact periods"
     lines = [f"Probe {args.probe}: peak pressure (raw samples) and impact duration (p above {args.level:g} of the "
-             f"period's peak) per impact period, mean (sample std) over {len(periods)} periods"
-             + (f" from {periods[0][0]:.3f} to {periods[-1][1]:.3f} s." if periods else "."), "",
+             f"window's peak) per window, mean (sample std) over {len(periods)} {kind}"
+             + (": " + ", ".join(f"{a:.3f}-{b:.3f} s" for a, b in periods) + "." if periods else "."), "",
              "| plate | peak [kPa] | duration [ms] |", "|---|---|---|"]
     for name, series in common.items():
         if periods:
@@ -89,8 +99,10 @@ def main() -> int:
     axes[1].set(xlabel="t [s]", ylabel=f"{args.probe} [kPa]")
     axes[1].set_title(f"pressure at {args.probe} (raw samples, no filtering; grey: impact-period cuts)", fontsize=9)
     axes[1].legend(fontsize=8)
+    start = max(float(r[args.probe][0, 0]) for r in runs.values())
     for ax in axes:
         ax.grid(True, alpha=0.3)
+        ax.set_xlim(start, end)  # the time both runs cover
     fig.tight_layout()
     args.out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.out.with_suffix(".png"), dpi=120)
