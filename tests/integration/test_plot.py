@@ -85,9 +85,10 @@ def test_snapshots_draw_the_structure_displaced_at_the_nearest_window_magnified_
 
     nodes = np.column_stack([np.linspace(3.5, 4.5, 5), np.full(5, 1.125)])
     t = np.array([5.0, 5.002, 5.004])
-    displacement = np.zeros((3, 5, 2))
+    displacement = np.zeros((3, 5, 3))  # u, v and the beam's rotation
     displacement[1, 2, 1] = 0.004  # the middle node up 4 mm at 5.002 s
     displacement[2, 2, 1] = -0.001
+    displacement[1, 2, 2] = 0.5  # a rotation [rad] is not a displacement
     record = {"t": t, "displacement": displacement, "nodes": nodes, "body": np.zeros(5, dtype=int)}
     lines, scale = displaced_bodies(record, [5.0021, 5.0039])
     assert scale == 10  # 0.05 m / 4 mm = 12.5, down to a power of ten

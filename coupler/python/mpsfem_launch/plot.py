@@ -204,12 +204,13 @@ def displaced_bodies(record: dict, times: list[float]) -> tuple[list[list[np.nda
     """Per time, each body's nodes displaced as at the nearest window end, the displacement magnified so that its
     largest over the times is one tenth of the view's height (0.05 m); and the magnification."""
     windows = [int(np.argmin(np.abs(record["t"] - t))) for t in times]
-    largest = max(float(np.max(np.abs(record["displacement"][w]))) for w in windows)
+    translation = record["displacement"][..., :2]  # (u, v); a beam's third entry is its rotation
+    largest = max(float(np.max(np.abs(translation[w]))) for w in windows)
     scale = 10 ** math.floor(math.log10(0.05 / largest)) if largest > 0 else 1.0
     nodes, body = record["nodes"], record["body"]
     lines = []
     for w in windows:
-        moved = nodes + scale * record["displacement"][w]
+        moved = nodes + scale * translation[w]
         lines.append([moved[np.flatnonzero(body == b)] for b in np.unique(body)])
     return lines, scale
 
@@ -289,7 +290,8 @@ def _gauges(file: Path, levels: list[dict], data: dict[str, np.ndarray], wave: P
 
 
 def read_body_displacements(interface: Path) -> dict | None:
-    """From a coupled run's interface.h5, at the accepted window ends: t [s], displacement (windows x nodes x 2),
+    """From a coupled run's interface.h5, at the accepted window ends: t [s], displacement (windows x nodes x dofs:
+    u, v and, for a beam, the rotation),
     node positions, node body index and body names; None when the recording has no structure results."""
     with h5py.File(interface, "r", swmr=True) as f:
         if "structure/result/displacement" not in f:
