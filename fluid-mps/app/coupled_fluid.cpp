@@ -2,6 +2,8 @@
 
 #include "restart.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
@@ -97,7 +99,15 @@ Map CoupledFluid::advance(const protocol::Message& message) {
   for (std::size_t k = 0; k < at.size(); ++k) p.velocity[at[k]] = Vec2(velocity.at(k, 0), velocity.at(k, 1));
   // With [fluid] adaptive_time_step a substep that breaks the Courant limit (a splash at the body) is taken in
   // pieces at the same body velocity; without, it stops the run with the diagnosis.
-  const StepReport report = simulation_->advance(dt_);
+  StepReport report;
+  try {
+    report = simulation_->advance(dt_);
+  } catch (const SimulationError& e) {
+    // Under implicit coupling the motion of a pass other than the first is the coupler's trial: whether a
+    // trial or the converged motion broke the fluid tells a bad coupling step from a bad fluid state.
+    throw SimulationError(fmt::format("{} (coupling pass {} of the window from t = {:.6g} s)", e.what(), pass_,
+                                      window_start_.time));
+  }
   if (report.pieces > 1)
     std::fprintf(stderr, "mpsfem-fluid: %s; took the substep in %d pieces\n", report.retry_reason.c_str(), report.pieces);
   // ...and end it exactly where the structure puts them.
@@ -113,6 +123,7 @@ Map CoupledFluid::advance(const protocol::Message& message) {
 }
 
 void CoupledFluid::repeat_window() {
+  ++pass_;
   output_->discard();
   simulation_->restore(window_start_);
 }

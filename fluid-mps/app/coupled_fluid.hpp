@@ -31,7 +31,10 @@ class CoupledFluid : public protocol::Solver {
   const Simulation& simulation() const { return *simulation_; }
 
   void accept_window() override { output_->commit(); }
-  void begin_window() override { window_start_ = simulation_->save(); }
+  void begin_window() override {
+    window_start_ = simulation_->save();
+    pass_ = 1;
+  }
   void repeat_window() override;
 
  private:
@@ -48,6 +51,7 @@ class CoupledFluid : public protocol::Solver {
   std::vector<std::int64_t> interface_ids_;  // particle ids, in HELLO order
   double dt_ = 0.0;
   Simulation::State window_start_;  // by begin_window(), for repeat_window()
+  int pass_ = 1;                     // of the current window, named when the fluid stops
 };
 
 }  // namespace mpsfem::fluid

@@ -187,6 +187,25 @@ TEST_F(CoupledWindow, AResumedRunGoesOnFromTheSnapshotAtItsStart) {
   for (std::size_t k = 0; k < steps.size(); ++k) EXPECT_NEAR(steps[k][0], (k + 1) * kDt, 1e-12);
 }
 
+// A fluid that breaks down in a repeated pass says which pass (the coupler's trial motion, or the converged one).
+TEST_F(CoupledWindow, AStopNamesTheCouplingPass) {
+  fluid_->begin_window();
+  run_window(0.01);
+  fluid_->repeat_window();
+  // A trial that throws the plate up through the water at 200 m/s.
+  FloatArray velocity = FloatArray::zeros(rest_.shape), position = rest_;
+  for (std::size_t k = 0; k < rest_.rows(); ++k) velocity.at(k, 1) = -200.0;
+  try {
+    for (int s = 1; s <= kSubsteps; ++s) {
+      for (std::size_t k = 0; k < rest_.rows(); ++k) position.at(k, 1) = rest_.at(k, 1) - 200.0 * kDt * s;
+      fluid_->advance(message(protocol::Type::Advance, {{"position", position}, {"velocity", velocity}}));
+    }
+    FAIL() << "the fluid went on";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("(coupling pass 2 of the window from t = 0 s)"), std::string::npos) << e.what();
+  }
+}
+
 // A user may go on with a finer step through an impact: the restart snapshot is found by its time, and the
 // steps after it are taken with CONFIG's dt.
 TEST_F(CoupledWindow, AResumedRunMayGoOnWithAnotherTimeStep) {
