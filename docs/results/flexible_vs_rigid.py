@@ -2,15 +2,15 @@
 one probe, with per-period peak and impact duration.
 
     python docs/results/flexible_vs_rigid.py RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1] \
-        [--windows T0:T1,T0:T1,...]
+        [--smooth 0.005] [--windows T0:T1,T0:T1,...]
 
 RIGID_RUN: a fluid-only plate run (fluid.h5); FLEXIBLE_RUN: the coupled run of the same scene (fluid.h5 and
 interface.h5). Impact periods are those of `./mpsfem plot` (coupler/python/mpsfem_launch/plot.py), taken over
 the time both runs cover, or with --windows the given time windows, one impact each (runs that cover only the first
-impacts, while the wave is still ramping in). Per period: the peak pressure at the probe (raw samples, no filtering) and the impact
-duration, the length of the stretch around the peak over which the pressure stays above --level times that
-peak (default 0.1). Writes PREFIX.png (displacement and pressure histories) and PREFIX.md (the table), and
-prints the table."""
+impacts, while the wave is still ramping in). Per window: the peak pressure at the probe, of the raw samples and of
+their --smooth running mean (plate_peaks.py), and the impact duration, the length of the stretch around the
+running mean's peak over which it stays above --level times that peak (default 0.1). Writes PREFIX.png
+(displacement and pressure histories) and PREFIX.md (the table), and prints the table."""
 
 from __future__ import annotations
 
@@ -24,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python
 from mpsfem_launch.plot import (  # noqa: E402
     _plt, impact_periods, middle_node, probe_kinds, read_body_displacements, read_case, read_probes)
 from mpsfem_launch.wave_analysis import wave_from_case  # noqa: E402
+from plate_peaks import running_mean  # noqa: E402  (beside this script)
 
 
 def mid_displacement(run: Path) -> np.ndarray:
@@ -59,6 +60,7 @@ def main() -> int:
     parser.add_argument("--probe", default="p6")
     parser.add_argument("--level", type=float, default=0.1, help="fraction of the peak that bounds an impact")
     parser.add_argument("--windows", help="T0:T1,T0:T1,...: one impact per window [s], instead of the wave periods")
+    parser.add_argument("--smooth", type=float, default=0.005, help="running-mean window [s] (default 0.005)")
     args = parser.parse_args()
     case = read_case(args.flexible)
     wave = wave_from_case(case)
@@ -75,15 +77,20 @@ def main() -> int:
         if late:
             sys.exit(f"--windows: {late[0][0]:g}:{late[0][1]:g} ends after {end:g} s, where one of the runs ends")
     kind = "given windows" if args.windows else "impact periods"
-    lines = [f"Probe {args.probe}: peak pressure (raw samples) and impact duration (p above {args.level:g} of the "
-             f"window's peak) per window, mean (sample std) over {len(periods)} {kind}"
+    ms = f"{args.smooth * 1e3:g} ms"
+    lines = [f"Probe {args.probe}, per window: the peak pressure of the raw samples and of their {ms} running mean, "
+             f"and the impact duration (the {ms} mean above {args.level:g} of its peak: raw samples are single-step "
+             f"spikes); mean (sample std) over {len(periods)} {kind}"
              + (": " + ", ".join(f"{a:.3f}-{b:.3f} s" for a, b in periods) + "." if periods else "."), "",
-             "| plate | peak [kPa] | duration [ms] |", "|---|---|---|"]
+             f"| plate | raw peak [kPa] | {ms} peak [kPa] | duration [ms] |", "|---|---|---|---|"]
+    smooth = {name: running_mean(series, args.smooth) for name, series in common.items()}
+    std = lambda a: np.std(a, ddof=1) if len(a) > 1 else float("nan")
     for name, series in common.items():
         if periods:
-            peak, duration = impacts(series, periods, args.level)
-            std = lambda a: np.std(a, ddof=1) if len(a) > 1 else float("nan")
-            lines.append(f"| {name} | {np.mean(peak) / 1e3:.2f} ({std(peak) / 1e3:.2f}) | "
+            raw, _ = impacts(series, periods, args.level)
+            peak, duration = impacts(smooth[name], periods, args.level)
+            lines.append(f"| {name} | {np.mean(raw) / 1e3:.2f} ({std(raw) / 1e3:.2f}) | "
+                         f"{np.mean(peak) / 1e3:.2f} ({std(peak) / 1e3:.2f}) | "
                          f"{np.mean(duration) * 1e3:.0f} ({std(duration) * 1e3:.0f}) |")
     text = "\n".join(lines) + "\n"
     plt = _plt()
@@ -92,12 +99,14 @@ def main() -> int:
     axes[0].plot(mid[:, 0], mid[:, 1] * 1e3, lw=0.8)
     axes[0].set_ylabel("mid-plate v [mm]")
     axes[0].set_title("flexible plate: vertical displacement of the middle node (window ends)", fontsize=9)
-    for name, series in common.items():
-        axes[1].plot(series[:, 0], series[:, 1] / 1e3, lw=0.6, label=name)
+    for (name, series), colour in zip(common.items(), ("C0", "C1")):
+        axes[1].plot(series[:, 0], series[:, 1] / 1e3, lw=0.4, color=colour, alpha=0.5, label=f"{name}, raw")
+        axes[1].plot(smooth[name][:, 0], smooth[name][:, 1] / 1e3, lw=1.2, color=colour, label=f"{name}, {ms} mean")
     for t0, _ in periods:
         axes[1].axvline(t0, color="0.7", lw=0.4)
     axes[1].set(xlabel="t [s]", ylabel=f"{args.probe} [kPa]")
-    axes[1].set_title(f"pressure at {args.probe} (raw samples, no filtering; grey: impact-period cuts)", fontsize=9)
+    axes[1].set_title(f"pressure at {args.probe}: raw samples and their {ms} running mean (grey: window cuts)",
+                      fontsize=9)
     axes[1].legend(fontsize=8)
     start = max(float(r[args.probe][0, 0]) for r in runs.values())
     for ax in axes:
