@@ -76,15 +76,13 @@ std::optional<Map> CoupledFluid::configure(const protocol::Message& config) {
     output_.emplace(output_dir_, scene_, case_path_, *simulation_, FluidOutput::Writing::OnCommit);
     return std::nullopt;
   }
-  long step = 0;
   try {
     RestartPoint point = restart_point_at_time(output_dir_, start);
-    step = point.step;
     simulation_.emplace(scene_.fluid, std::move(point.particles), point.time, point.step);
   } catch (const std::runtime_error& e) {
     throw protocol::ProtocolError("data.start_ticks", "= " + std::to_string(start) + ": cannot resume: " + e.what());
   }
-  output_.emplace(output_dir_, scene_, case_path_, *simulation_, FluidOutput::Writing::OnCommit, step);
+  output_.emplace(output_dir_, scene_, case_path_, *simulation_, FluidOutput::Writing::OnCommit, simulation_->steps());
   return std::nullopt;
 }
 
