@@ -1,6 +1,8 @@
 #include "coupling_schedule.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "acceleration.hpp"
@@ -76,8 +78,10 @@ double relative_change(const Eigen::VectorXd& x, const Eigen::VectorXd& answer, 
 // The substeps' nodal kinematics as a function of the time since the window's start.
 using KinematicsAt = std::function<NodalKinematics(double elapsed)>;
 
-// One pass over a window: what the structure answered and the load it was given.
+// One pass over a window: what the structure answered and the load it was given, or why the fluid could not
+// take it.
 struct WindowPass {
+  std::string failed;  // the fluid's reason (SPEC.md, "A pass a solver cannot take"); the rest is then empty
   NodalState answer;
   NodalField force;
   NodalField expected_velocity;  // the window-end velocity the fluid was driven with, sent with the force
@@ -107,6 +111,11 @@ class Windows {
       recorder_.fluid_advance(time, motion);
       const Message result = hub_.receive("fluid");
       expect_result(result, time, "fluid");
+      if (result.data.count("failed")) {
+        WindowPass out;
+        out.failed = read_result(hub_, "fluid", [&] { return result.reader().text("failed"); });
+        return out;
+      }
       const auto& pressure = read_result(hub_, "fluid", [&]() -> const std::vector<double>& {
         const auto& p = result.reader().array("pressure", {static_cast<std::int64_t>(points_)}).values;
         for (std::size_t j = 0; j < points_; ++j)
@@ -191,17 +200,35 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
     const KinematicsAt staggered = [&](double t) { return extrapolate(state, t); };
     const KinematicsAt implicit_pass = [&](double t) { return interpolate(state, iterate, t, window); };
     if (implicit) acceleration->begin_window();
+    // The last motion the fluid could take, which a failed pass backs off towards: before the first pass,
+    // the window's start carried on at its velocity (the prediction without its acceleration term).
+    Eigen::VectorXd taken = stacked(state.displacement + window * state.velocity, state.velocity, window);
     WindowPass accepted;
     WindowReport report;
-    for (std::int64_t iter = 0;; ++iter) {
+    for (std::int64_t iter = 0, retries = 0;; ++iter) {
       accepted = windows.pass(w, iter, implicit ? implicit_pass : staggered);
       const Eigen::VectorXd x = stacked(iterate.displacement, iterate.velocity, window);
+      if (!accepted.failed.empty()) {
+        recorder.iteration(windows.window_end(w, iter), std::numeric_limits<double>::quiet_NaN());
+        if (!implicit) throw PeerFailure("fluid", accepted.failed);
+        if (retries == is.retries)
+          throw PeerFailure("fluid", accepted.failed + "; the coupler halved the change of the motion " +
+                                         std::to_string(retries) + " times in window " + std::to_string(w + 1) +
+                                         " ([coupling.implicit] retries)");
+        ++retries;
+        std::fprintf(stderr, "coupler: window %lld, pass %lld: the fluid could not take the motion (%s); trying %.4g of the change\n",
+                     static_cast<long long>(w + 1), static_cast<long long>(iter + 1), accepted.failed.c_str(),
+                     std::ldexp(1.0, static_cast<int>(-retries)));
+        iterate = unstacked(taken + 0.5 * (x - taken), static_cast<Eigen::Index>(m), window);
+        continue;
+      }
+      taken = x;
       const Eigen::VectorXd answer = stacked(accepted.answer.displacement, accepted.answer.velocity, window);
       report.change = relative_change(x, answer, is.displacement_scale);
       report.iterations = iter + 1;
       recorder.iteration(windows.window_end(w, iter), report.change);
       if (!implicit || report.change <= is.tolerance) break;
-      if (report.iterations == is.max_iterations) {
+      if (report.iterations >= is.max_iterations) {  // a failed pass may step over the limit
         if (is.stop_unconverged)
           throw std::runtime_error("window " + std::to_string(w + 1) + " did not converge in " +
                                    std::to_string(report.iterations) + " iterations (relative change " +

@@ -22,6 +22,7 @@ struct ImplicitSettings {
   double relaxation = 0.1;       // constant omega; Aitken's and IQN-ILS's first step
   std::int64_t reuse_windows = 8;  // IQN-ILS: earlier windows whose residual differences are kept
   bool stop_unconverged = false;
+  std::int64_t retries = 4;  // a pass the fluid cannot take is tried again with half the change, this often per window
 };
 
 struct Settings {

@@ -101,10 +101,11 @@ Map CoupledFluid::advance(const protocol::Message& message) {
   try {
     report = simulation_->advance(dt_);
   } catch (const SimulationError& e) {
-    // Under implicit coupling the motion of a pass other than the first is the coupler's trial: whether a
-    // trial or the converged motion broke the fluid tells a bad coupling step from a bad fluid state.
-    throw SimulationError(fmt::format("{} (coupling pass {} of the window from t = {:.6g} s)", e.what(), pass_,
-                                      window_start_.time));
+    // The window's start is intact (begin_window saved it), so under implicit coupling the coupler may try this
+    // window again with a smaller change of the motion. The pass is named: whether a trial or the converged
+    // motion broke the fluid tells a bad coupling step from a bad fluid state.
+    throw protocol::StepFailed(fmt::format("{} (coupling pass {} of the window from t = {:.6g} s)", e.what(), pass_,
+                                           window_start_.time));
   }
   if (report.pieces > 1)
     std::fprintf(stderr, "mpsfem-fluid: %s; took the substep in %d pieces\n", report.retry_reason.c_str(), report.pieces);

@@ -187,10 +187,11 @@ TEST_F(CoupledWindow, AResumedRunGoesOnFromTheSnapshotAtItsStart) {
   for (std::size_t k = 0; k < steps.size(); ++k) EXPECT_NEAR(steps[k][0], (k + 1) * kDt, 1e-12);
 }
 
-// A fluid that breaks down in a repeated pass says which pass (the coupler's trial motion, or the converged one).
-TEST_F(CoupledWindow, AStopNamesTheCouplingPass) {
+// A fluid that breaks down in a repeated pass says which pass (the coupler's trial motion, or the converged one),
+// and can still take the window again from its start: the coupler's retry with a gentler motion.
+TEST_F(CoupledWindow, AFailedPassNamesItselfAndTheWindowCanBeRepeated) {
   fluid_->begin_window();
-  run_window(0.01);
+  const std::vector<double> first = run_window(0.01);
   fluid_->repeat_window();
   // A trial that throws the plate up through the water at 200 m/s.
   FloatArray velocity = FloatArray::zeros(rest_.shape), position = rest_;
@@ -201,9 +202,13 @@ TEST_F(CoupledWindow, AStopNamesTheCouplingPass) {
       fluid_->advance(message(protocol::Type::Advance, {{"position", position}, {"velocity", velocity}}));
     }
     FAIL() << "the fluid went on";
-  } catch (const SimulationError& e) {
+  } catch (const protocol::StepFailed& e) {
     EXPECT_NE(std::string(e.what()).find("(coupling pass 2 of the window from t = 0 s)"), std::string::npos) << e.what();
   }
+  fluid_->repeat_window();
+  const std::vector<double> again = run_window(0.01);
+  ASSERT_EQ(again.size(), first.size());
+  for (std::size_t k = 0; k < again.size(); ++k) EXPECT_NEAR(again[k], first[k], 1e-9 * (1.0 + std::abs(first[k]))) << k;
 }
 
 // A user may go on with a finer step through an impact: the restart snapshot is found by its time, and the

@@ -186,7 +186,7 @@ class WindowTracker {
       if (t.window < window_)
         throw ProtocolError("time.window", "= " + std::to_string(t.window) + ": window " + std::to_string(window_) +
                                                " was already under way (windows only go forward)");
-      if (t.iter != 0)
+      if (t.iter != 0 && t.substep != 0)  // the structure (substep 0) never sees a pass the fluid could not take
         throw ProtocolError("time.iter", "= " + std::to_string(t.iter) + ": a new window (" + std::to_string(t.window) +
                                              ") starts at iteration 0");
       if (started_) solver_.accept_window();
@@ -194,9 +194,10 @@ class WindowTracker {
       started_ = true;
       window_ = t.window, iter_ = 0;
     } else if (t.iter != iter_) {
-      if (t.iter != iter_ + 1)
+      // Later passes may skip numbers: a pass the fluid could not take never reaches the structure.
+      if (t.iter < iter_)
         throw ProtocolError("time.iter", "= " + std::to_string(t.iter) + " in window " + std::to_string(window_) +
-                                             ": expected " + std::to_string(iter_) + " or " + std::to_string(iter_ + 1));
+                                             ": expected " + std::to_string(iter_) + " or later (iterations only go forward)");
       if (t.substep > 1)
         throw ProtocolError("time.substep", "= " + std::to_string(t.substep) + ": a repeated window starts at substep 1");
       solver_.repeat_window();
@@ -241,7 +242,13 @@ int serve(const std::string& endpoint, const std::string& role, Solver& solver, 
       if (message.type != Type::Advance)
         throw ProtocolError("type", std::string("expected ADVANCE or BYE, got ") + type_name(message.type));
       windows.before(message);
-      participant.send(Type::Result, message.time, solver.advance(message));
+      Map result;
+      try {
+        result = solver.advance(message);
+      } catch (const StepFailed& e) {
+        result = Map{{"failed", std::string(e.what())}};
+      }
+      participant.send(Type::Result, message.time, std::move(result));
     }
   } catch (const PeerLost& e) {
     return fail(e.what());

@@ -1,6 +1,7 @@
 """The serve loop's bookkeeping of repeated windows (SPEC.md, "Repeated windows"): from the
 ADVANCEs' times alone it must tell a solver when a window starts, is repeated and is accepted,
-and reject an iteration that skips or goes back."""
+and reject an iteration that goes back. An iteration may skip numbers: a pass the fluid could not take
+(SPEC.md, "A pass a solver cannot take") never reaches the structure."""
 
 import pytest
 
@@ -34,8 +35,15 @@ def test_the_structure_repeats_with_substep_zero():
     assert calls == ["begin", "repeat", "repeat"]
 
 
+def test_the_structure_repeats_after_a_pass_it_never_saw():
+    calls: list[str] = []
+    t = tracker(calls)
+    for window, iteration in ((1, 0), (1, 2), (1, 3), (2, 1)):  # passes 2 of window 1 and 1 of window 2 failed
+        t.before(advance(window, 0, iteration))
+    assert calls == ["begin", "repeat", "repeat", "accept", "begin"]
+
+
 @pytest.mark.parametrize("sequence,field", [
-    ([(1, 1, 0), (1, 1, 2)], "time.iter"),      # skips an iteration
     ([(1, 1, 0), (1, 1, 1), (1, 1, 0)], "time.iter"),  # goes back
     ([(1, 1, 0), (2, 1, 1)], "time.iter"),      # a new window must start at iteration 0
     ([(2, 1, 0), (1, 1, 0)], "time.window"),    # windows only go forward

@@ -14,7 +14,9 @@ Case keys: [fluid] solver = "fake-pressure"; [fluid.fake] mean [Pa], p0 [Pa],
 frequency [Hz], stiffness [Pa/m], added_mass [kg/m^2], spacing [m].
 Fault injection for tests: [fluid.fake] hang_at_step = N (stop answering at step N while
 heartbeats go on), malformed_at_step = N (send bytes that are not a message at step N),
-finish_delay = S (take S seconds to finish after BYE, heartbeats going on, before answering it).
+finish_delay = S (take S seconds to finish after BYE, heartbeats going on, before answering it),
+fail_passes = [[W, P], ...] (cannot take pass P (1 = first) of window W: fails at its second substep, as a fluid
+that a trial motion broke, and answers with `failed`).
 It keeps no restart state: a resumed run (CONFIG start_ticks > 0) is refused.
 """
 
@@ -28,7 +30,7 @@ import tomllib
 
 import numpy as np
 
-from mpsfem_protocol import Message, Participant, ProtocolError, serve
+from mpsfem_protocol import Message, Participant, ProtocolError, StepFailed, serve
 
 
 def interface_points(case: dict, spacing: float):
@@ -67,7 +69,7 @@ def main() -> int:
         case = tomllib.load(f)
     fake = case["fluid"]["fake"]
     known = {"mean", "p0", "frequency", "stiffness", "added_mass", "spacing", "hang_at_step", "malformed_at_step",
-             "finish_delay"}
+             "finish_delay", "fail_passes"}
     for key in fake:
         if key not in known:
             print(f"fluid: {args.case}: fluid.fake.{key}: unknown key (expected one of {', '.join(sorted(known))})", file=sys.stderr)
@@ -77,6 +79,7 @@ def main() -> int:
     added_mass = float(fake.get("added_mass", 0.0))
     hang_at, malformed_at = int(fake.get("hang_at_step", -1)), int(fake.get("malformed_at_step", -1))
     finish_delay = float(fake.get("finish_delay", 0.0))
+    fail_passes = {(int(w), int(p)) for w, p in fake.get("fail_passes", [])}
     names, position, normal, area, body = interface_points(case, spacing)
     reference_y = position[:, 1].copy()
     hello = {
@@ -90,6 +93,7 @@ def main() -> int:
     dt = 0.0
     last_velocity = np.zeros(len(position))  # vertical, at the end of the last step
     window_start_velocity = last_velocity
+    window_pass = 1  # of the current window, counted as the fluid sees them
 
     def configure(config: Message) -> None:
         nonlocal dt
@@ -98,12 +102,12 @@ def main() -> int:
             raise ProtocolError("data.start_ticks", "cannot resume: the fake fluid keeps no restart state")
 
     def begin_window() -> None:
-        nonlocal window_start_velocity
-        window_start_velocity = last_velocity.copy()
+        nonlocal window_start_velocity, window_pass
+        window_start_velocity, window_pass = last_velocity.copy(), 1
 
     def repeat_window() -> None:
-        nonlocal last_velocity
-        last_velocity = window_start_velocity.copy()
+        nonlocal last_velocity, window_pass
+        last_velocity, window_pass = window_start_velocity.copy(), window_pass + 1
 
     def advance(message: Message) -> dict:
         nonlocal steps, last_velocity
@@ -113,6 +117,8 @@ def main() -> int:
                 time.sleep(1.0)
         if steps == malformed_at:
             participant.send_raw(b"\xc1 this is not msgpack")
+        if (message.time.window, window_pass) in fail_passes and message.time.substep == 2:
+            raise StepFailed(f"fake fluid: told to fail pass {window_pass} of window {message.time.window}")
         y = message.data["position"][:, 1]
         t = message.time.seconds
         v = message.data["velocity"][:, 1]

@@ -14,7 +14,7 @@ from .codec import (
     decode,
     encode,
 )
-from .participant import Participant, PeerLost, serve
+from .participant import Participant, PeerLost, StepFailed, serve
 
 __all__ = [
     "PROTOCOL_VERSION",
@@ -24,6 +24,7 @@ __all__ = [
     "Participant",
     "PeerLost",
     "ProtocolError",
+    "StepFailed",
     "Time",
     "decode",
     "encode",

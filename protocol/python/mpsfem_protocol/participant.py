@@ -130,6 +130,12 @@ class Participant:
                         self._push(message)
 
 
+class StepFailed(Exception):
+    """Raised by a solver's `advance` when it cannot take the step from the motion it was given but can
+    still go back to the window's start (SPEC.md, "A pass a solver cannot take"): `serve` answers a RESULT
+    that carries only `failed` (the reason) and waits for the coupler to repeat the window or stop the run."""
+
+
 def _cannot_repeat() -> None:
     raise ProtocolError(
         "time.iter", 'this solver cannot repeat a window (implicit coupling): run it with [coupling] scheme = "staggered"')
@@ -149,16 +155,17 @@ class _WindowTracker:
             if t.window < self.window:
                 raise ProtocolError(
                     "time.window", f"= {t.window}: window {self.window} was already under way (windows only go forward)")
-            if t.iter != 0:
+            if t.iter != 0 and t.substep != 0:  # the structure (substep 0) never sees a pass the fluid could not take
                 raise ProtocolError("time.iter", f"= {t.iter}: a new window ({t.window}) starts at iteration 0")
             if self.started:
                 self.accept()
             self.begin()
             self.started, self.window, self.iter = True, t.window, 0
         elif t.iter != self.iter:
-            if t.iter != self.iter + 1:
-                raise ProtocolError(
-                    "time.iter", f"= {t.iter} in window {self.window}: expected {self.iter} or {self.iter + 1}")
+            # Later passes may skip numbers: a pass the fluid could not take never reaches the structure.
+            if t.iter < self.iter:
+                raise ProtocolError("time.iter", f"= {t.iter} in window {self.window}: expected {self.iter} or later "
+                                    "(iterations only go forward)")
             if t.substep > 1:
                 raise ProtocolError("time.substep", f"= {t.substep}: a repeated window starts at substep 1")
             self.repeat()
@@ -208,7 +215,11 @@ def serve(
             if message.type != "ADVANCE":
                 raise ProtocolError("type", f"expected ADVANCE or BYE, got {message.type}")
             windows.before(message)
-            participant.send("RESULT", message.time, advance(message))
+            try:
+                result = advance(message)
+            except StepFailed as e:
+                result = {"failed": str(e)}
+            participant.send("RESULT", message.time, result)
     except PeerLost as e:
         return fail(str(e))
     except ProtocolError as e:

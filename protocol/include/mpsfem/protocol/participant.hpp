@@ -19,6 +19,15 @@ class PeerLost : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown by Solver::advance() when the solver cannot take the step from the motion it was given but
+// can still go back to the window's start (SPEC.md, "A pass a solver cannot take"): serve() answers
+// a RESULT that carries only `failed` (the reason) and waits for the coupler to repeat the window
+// with another motion, or to stop the run.
+class StepFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Participant {
  public:
   Participant(const std::string& endpoint, const std::string& role, Liveness liveness = {});
