@@ -19,6 +19,8 @@ class Acceleration {
   virtual void begin_window() = 0;
   // The iterate `x` gave `answer`; returns the next iterate.
   virtual Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& answer) = 0;
+  // Forget everything learnt, this window's and earlier ones': the next step is the plain relaxation step.
+  virtual void restart() { begin_window(); }
 };
 
 // x + omega (x~ - x), omega fixed.
@@ -55,6 +57,10 @@ class IqnIls : public Acceleration {
   IqnIls(double initial_omega, int reuse_windows) : initial_(initial_omega), reuse_(reuse_windows) {}
   void begin_window() override;
   Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& answer) override;
+  void restart() override {
+    windows_.clear();
+    begin_window();
+  }
 
  private:
   struct Differences {

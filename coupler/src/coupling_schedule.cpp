@@ -200,9 +200,11 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
     const KinematicsAt staggered = [&](double t) { return extrapolate(state, t); };
     const KinematicsAt implicit_pass = [&](double t) { return interpolate(state, iterate, t, window); };
     if (implicit) acceleration->begin_window();
-    // The last motion the fluid could take, which a failed pass backs off towards: before the first pass,
-    // the window's start carried on at its velocity (the prediction without its acceleration term).
-    Eigen::VectorXd taken = stacked(state.displacement + window * state.velocity, state.velocity, window);
+    // The last motion the fluid could take and the structure's answer to it, which a failed pass backs off
+    // towards: before the first pass, the window's start carried on at its velocity (the prediction without
+    // its acceleration term).
+    Eigen::VectorXd taken = stacked(state.displacement + window * state.velocity, state.velocity, window), taken_answer;
+    bool relaxed = false;  // a failed trial has been replaced by the plain relaxation step from `taken`
     WindowPass accepted;
     WindowReport report;
     for (std::int64_t iter = 0, retries = 0;; ++iter) {
@@ -212,14 +214,24 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
         recorder.iteration(windows.window_end(w, iter), std::numeric_limits<double>::quiet_NaN());
         if (!implicit) throw PeerFailure("fluid", accepted.failed);
         if (retries == is.retries)
-          throw PeerFailure("fluid", accepted.failed + "; the coupler halved the change of the motion " +
-                                         std::to_string(retries) + " times in window " + std::to_string(w + 1) +
+          throw PeerFailure("fluid", accepted.failed + "; the coupler tried " + std::to_string(retries) +
+                                         " gentler motions in window " + std::to_string(w + 1) +
                                          " ([coupling.implicit] retries)");
         ++retries;
-        std::fprintf(stderr, "coupler: window %lld, pass %lld: the fluid could not take the motion (%s); trying %.4g of the change\n",
+        // A quasi-Newton trial learnt from earlier passes may be far off in a new regime (an impact): first
+        // forget what was learnt and take the plain relaxation step from the last motion taken; after that,
+        // halve the change.
+        const bool relax = taken_answer.size() != 0 && !relaxed && is.acceleration != AccelerationKind::Constant;
+        std::fprintf(stderr, "coupler: window %lld, pass %lld: the fluid could not take the motion (%s); %s\n",
                      static_cast<long long>(w + 1), static_cast<long long>(iter + 1), accepted.failed.c_str(),
-                     std::ldexp(1.0, static_cast<int>(-retries)));
-        iterate = unstacked(taken + 0.5 * (x - taken), static_cast<Eigen::Index>(m), window);
+                     relax ? "trying the relaxation step from the last pass it took" : "trying half the change");
+        if (relax) {
+          acceleration->restart();
+          iterate = unstacked(acceleration->next(taken, taken_answer), static_cast<Eigen::Index>(m), window);
+          relaxed = true;
+        } else {
+          iterate = unstacked(taken + 0.5 * (x - taken), static_cast<Eigen::Index>(m), window);
+        }
         continue;
       }
       taken = x;
@@ -237,6 +249,7 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
         unconverged.report(w + 1, report.iterations, report.change, is.tolerance);
         break;
       }
+      taken_answer = answer;
       iterate = unstacked(acceleration->next(x, answer), static_cast<Eigen::Index>(m), window);
     }
     const Time end = windows.window_end(w, report.iterations - 1);

@@ -60,6 +60,21 @@ TEST(IqnIls, ReusedWindowsCutTheIterations) {
   EXPECT_LE(iterations_to_converge(reusing, second, 50), 3);
 }
 
+// After restart() (a trial that broke the fluid) nothing learnt is left: the next step is the relaxation step,
+// and the window after it starts as uninformed as a fresh run.
+TEST(IqnIls, RestartForgetsEveryWindow) {
+  std::srand(4);
+  const LinearMap map = added_mass_like(6);
+  IqnIls fresh(0.1, 0), reusing(0.1, 4);
+  const int alone = iterations_to_converge(fresh, map, 50);
+  ASSERT_LT(iterations_to_converge(reusing, map, 50), alone + 1);
+  ASSERT_LE(iterations_to_converge(reusing, map, 50), 3);  // informed by the first window
+  reusing.restart();
+  const VectorXd x = VectorXd::Zero(6), answer = map(x);
+  EXPECT_TRUE(reusing.next(x, answer).isApprox(x + 0.1 * (answer - x)));
+  EXPECT_EQ(iterations_to_converge(reusing, map, 50), alone);
+}
+
 // The same column twice must be filtered out, not make the least-squares problem singular.
 TEST(IqnIls, RepeatedIteratesStayFinite) {
   IqnIls iqn(0.5, 2);

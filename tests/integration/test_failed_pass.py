@@ -48,8 +48,12 @@ def test_the_run_goes_on_to_the_same_motion(runs):
     assert a.shape == b.shape
     # Both converge every window to 1e-6; they take different passes there, so they agree to about that.
     assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(a))  # measured: 1.7e-9
-    coupler_log = (failing_run / "logs" / "coupler.log").read_text()
-    assert coupler_log.count("the fluid could not take the motion") == len(FAILED), coupler_log
+    told = [line for line in (failing_run / "logs" / "coupler.log").read_text().splitlines() if "could not take" in line]
+    assert len(told) == len(FAILED), told
+    # Window 3 had no pass taken yet: it halves the change twice. Window 6's failed trial is replaced by the
+    # relaxation step from its first pass, forgetting what the quasi-Newton update had learnt.
+    assert [line.rsplit("; ", 1)[1] for line in told] == ["trying half the change"] * 2 + [
+        "trying the relaxation step from the last pass it took"]
 
 
 def test_failed_passes_are_recorded_as_such(runs):
@@ -83,7 +87,7 @@ def test_the_retries_are_bounded(tmp_path):
                     {"scheme": "implicit", "implicit": {"tolerance": 1e-6, "retries": 2}})
     assert result.returncode != 0
     assert "told to fail pass 3 of window 3" in result.stderr
-    assert "halved the change of the motion 2 times in window 3" in result.stderr, result.stderr
+    assert "tried 2 gentler motions in window 3" in result.stderr, result.stderr
 
 
 def test_the_staggered_scheme_stops_with_the_fluids_reason(tmp_path):
