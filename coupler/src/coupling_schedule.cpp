@@ -158,7 +158,7 @@ class UnconvergedWarnings {
   void report(std::int64_t window, std::int64_t iterations, double change, double tolerance) {
     constexpr int kTellAtMost = 10;
     if (told_ >= kTellAtMost) return;
-    std::fprintf(stderr, "coupler: window %lld not converged after %lld iterations (relative change %.3g, tolerance %.3g)%s\n",
+    std::fprintf(stderr, "coupler: window %lld not converged after %lld iterations (relative change %.3g at best, tolerance %.3g)%s\n",
                  static_cast<long long>(window), static_cast<long long>(iterations), change, tolerance,
                  ++told_ == kTellAtMost ? "; further ones only in interface.h5 (windows/iterations, windows/change)" : "");
   }
@@ -194,17 +194,24 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
   const ImplicitSettings& is = s.implicit;
   const std::unique_ptr<Acceleration> acceleration = implicit ? make_acceleration(is) : nullptr;
   UnconvergedWarnings unconverged;
+  // Where the fluid's walls are when a window starts: the end of the motion the last window accepted (the
+  // structure's state to within the tolerance). Implicit substeps start there, so the fluid never sees a jump,
+  // even after a window that did not converge.
+  NodalKinematics fluid_start{state.displacement, state.velocity};
   for (std::int64_t w = s.start_ticks / s.window_ticks(); w < s.windows; ++w) {
     // The window's end state as eq. 21 predicts it: the staggered scheme's only guess, the implicit one's first.
     NodalKinematics iterate = extrapolate(state, window);
     const KinematicsAt staggered = [&](double t) { return extrapolate(state, t); };
-    const KinematicsAt implicit_pass = [&](double t) { return interpolate(state, iterate, t, window); };
+    const KinematicsAt implicit_pass = [&](double t) { return interpolate(fluid_start, iterate, t, window); };
     if (implicit) acceleration->begin_window();
     // The last motion the fluid could take and the structure's answer to it, which a failed pass backs off
     // towards: before the first pass, the window's start carried on at its velocity (the prediction without
     // its acceleration term).
     Eigen::VectorXd taken = stacked(state.displacement + window * state.velocity, state.velocity, window), taken_answer;
     bool relaxed = false;  // a failed trial has been replaced by the plain relaxation step from `taken`
+    Eigen::VectorXd best;  // the iterate with the smallest change so far
+    double best_change = std::numeric_limits<double>::infinity();
+    bool replaying_best = false;
     WindowPass accepted;
     WindowReport report;
     for (std::int64_t iter = 0, retries = 0;; ++iter) {
@@ -239,19 +246,25 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
       report.change = relative_change(x, answer, is.displacement_scale);
       report.iterations = iter + 1;
       recorder.iteration(windows.window_end(w, iter), report.change);
-      if (!implicit || report.change <= is.tolerance) break;
+      if (!implicit || report.change <= is.tolerance || replaying_best) break;
+      if (report.change < best_change) best_change = report.change, best = x;
       if (report.iterations >= is.max_iterations) {  // a failed pass may step over the limit
         if (is.stop_unconverged)
           throw std::runtime_error("window " + std::to_string(w + 1) + " did not converge in " +
                                    std::to_string(report.iterations) + " iterations (relative change " +
-                                   std::to_string(report.change) + ", tolerance " + std::to_string(is.tolerance) +
+                                   std::to_string(best_change) + " at best, tolerance " + std::to_string(is.tolerance) +
                                    "; [coupling.implicit] stop_unconverged = true)");
-        unconverged.report(w + 1, report.iterations, report.change, is.tolerance);
-        break;
+        unconverged.report(w + 1, report.iterations, best_change, is.tolerance);
+        if (best_change == report.change) break;
+        // Accept the best pass, not the last: run it once more so that both solvers end the window in its state.
+        iterate = unstacked(best, static_cast<Eigen::Index>(m), window);
+        replaying_best = true;
+        continue;
       }
       taken_answer = answer;
       iterate = unstacked(acceleration->next(x, answer), static_cast<Eigen::Index>(m), window);
     }
+    if (implicit) fluid_start = iterate;
     const Time end = windows.window_end(w, report.iterations - 1);
     recorder.structure_advance(end, accepted.force, accepted.expected_velocity, accepted.mean_pressure);
     recorder.structure_result(end, accepted.answer);

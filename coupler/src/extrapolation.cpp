@@ -7,7 +7,7 @@ NodalKinematics extrapolate(const NodalState& start, double elapsed) {
           start.velocity + elapsed * start.acceleration};
 }
 
-NodalKinematics interpolate(const NodalState& start, const NodalKinematics& end, double elapsed, double window) {
+NodalKinematics interpolate(const NodalKinematics& start, const NodalKinematics& end, double elapsed, double window) {
   const double s = elapsed / window, s2 = s * s, s3 = s2 * s;
   // Hermite basis (start value, start slope, end value, end slope) and its derivatives in s.
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = 3 * s2 - 2 * s3, h11 = s3 - s2;

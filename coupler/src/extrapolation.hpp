@@ -3,7 +3,8 @@
 //   dy_{n+i} = dy_{n+i-1} + ddy_n dt_f, and the displacement is its exact integral,
 //   y_{n+i} = y_n + t dy_n + t^2/2 ddy_n, t = i dt_f.
 // - Implicit: the window's end state is an iterate, so the substeps follow the cubic Hermite
-//   curve from (y_n, dy_n) to the iterate's (y, dy), which meets both ends exactly.
+//   curve from where the window starts (y_n, dy_n) to the iterate's (y, dy), which meets both ends
+//   exactly.
 #pragma once
 
 #include "interface_state.hpp"
@@ -17,6 +18,6 @@ struct NodalKinematics {
 NodalKinematics extrapolate(const NodalState& start, double elapsed);
 
 // `elapsed` in [0, window]; `end` holds the window-end displacement and velocity.
-NodalKinematics interpolate(const NodalState& start, const NodalKinematics& end, double elapsed, double window);
+NodalKinematics interpolate(const NodalKinematics& start, const NodalKinematics& end, double elapsed, double window);
 
 }  // namespace mpsfem::coupler

@@ -29,7 +29,7 @@ TEST(Interpolation, ReproducesACubicAndMeetsBothEnds) {
   const double window = 0.01;
   auto cubic = [](double t) { return NodalField(NodalField::Constant(1, 3, 0.2 - 3.0 * t + 40.0 * t * t - 900.0 * t * t * t)); };
   auto rate = [](double t) { return NodalField(NodalField::Constant(1, 3, -3.0 + 80.0 * t - 2700.0 * t * t)); };
-  const NodalState start{cubic(0.0), rate(0.0), NodalField::Zero(1, 3)};
+  const NodalKinematics start{cubic(0.0), rate(0.0)};
   const NodalKinematics end{cubic(window), rate(window)};
   for (double t : {0.0, 0.001, 0.0037, 0.005, 0.0099, 0.01}) {
     const NodalKinematics k = interpolate(start, end, t, window);
