@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "acceleration.hpp"
 #include "extrapolation.hpp"
+#include "window_iteration.hpp"
 
 namespace mpsfem::coupler {
 
@@ -203,66 +205,42 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
     NodalKinematics iterate = extrapolate(state, window);
     const KinematicsAt staggered = [&](double t) { return extrapolate(state, t); };
     const KinematicsAt implicit_pass = [&](double t) { return interpolate(fluid_start, iterate, t, window); };
-    if (implicit) acceleration->begin_window();
-    // The last motion the fluid could take and the structure's answer to it, which a failed pass backs off
-    // towards: before the first pass, the window's start carried on at its velocity (the prediction without
-    // its acceleration term).
-    Eigen::VectorXd taken = stacked(state.displacement + window * state.velocity, state.velocity, window), taken_answer;
-    bool relaxed = false;  // a failed trial has been replaced by the plain relaxation step from `taken`
-    Eigen::VectorXd best;  // the iterate with the smallest change so far
-    double best_change = std::numeric_limits<double>::infinity();
-    bool replaying_best = false;
+    std::optional<WindowIteration> iteration;
+    if (implicit) iteration.emplace(is, *acceleration, stacked(state.displacement + window * state.velocity, state.velocity, window));
     WindowPass accepted;
     WindowReport report;
-    for (std::int64_t iter = 0, retries = 0;; ++iter) {
+    for (std::int64_t iter = 0;; ++iter) {
       accepted = windows.pass(w, iter, implicit ? implicit_pass : staggered);
       const Eigen::VectorXd x = stacked(iterate.displacement, iterate.velocity, window);
       if (!accepted.failed.empty()) {
         recorder.iteration(windows.window_end(w, iter), std::numeric_limits<double>::quiet_NaN());
         if (!implicit) throw PeerFailure("fluid", accepted.failed);
-        if (retries == is.retries)
-          throw PeerFailure("fluid", accepted.failed + "; the coupler tried " + std::to_string(retries) +
+        const std::optional<WindowIteration::Retry> retry = iteration->failed(x);
+        if (!retry)
+          throw PeerFailure("fluid", accepted.failed + "; the coupler tried " + std::to_string(iteration->retries()) +
                                          " gentler motions in window " + std::to_string(w + 1) +
                                          " ([coupling.implicit] retries)");
-        ++retries;
-        // A quasi-Newton trial learnt from earlier passes may be far off in a new regime (an impact): first
-        // forget what was learnt and take the plain relaxation step from the last motion taken; after that,
-        // halve the change.
-        const bool relax = taken_answer.size() != 0 && !relaxed && is.acceleration != AccelerationKind::Constant;
         std::fprintf(stderr, "coupler: window %lld, pass %lld: the fluid could not take the motion (%s); %s\n",
-                     static_cast<long long>(w + 1), static_cast<long long>(iter + 1), accepted.failed.c_str(),
-                     relax ? "trying the relaxation step from the last pass it took" : "trying half the change");
-        if (relax) {
-          acceleration->restart();
-          iterate = unstacked(acceleration->next(taken, taken_answer), static_cast<Eigen::Index>(m), window);
-          relaxed = true;
-        } else {
-          iterate = unstacked(taken + 0.5 * (x - taken), static_cast<Eigen::Index>(m), window);
-        }
+                     static_cast<long long>(w + 1), static_cast<long long>(iter + 1), accepted.failed.c_str(), retry->how);
+        iterate = unstacked(retry->iterate, static_cast<Eigen::Index>(m), window);
         continue;
       }
-      taken = x;
       const Eigen::VectorXd answer = stacked(accepted.answer.displacement, accepted.answer.velocity, window);
       report.change = relative_change(x, answer, is.displacement_scale);
       report.iterations = iter + 1;
       recorder.iteration(windows.window_end(w, iter), report.change);
-      if (!implicit || report.change <= is.tolerance || replaying_best) break;
-      if (report.change < best_change) best_change = report.change, best = x;
-      if (report.iterations >= is.max_iterations) {  // a failed pass may step over the limit
+      if (!implicit) break;
+      const WindowIteration::Decision decision = iteration->answered(x, answer, report.change, report.iterations);
+      if (decision.gave_up) {
         if (is.stop_unconverged)
           throw std::runtime_error("window " + std::to_string(w + 1) + " did not converge in " +
                                    std::to_string(report.iterations) + " iterations (relative change " +
-                                   std::to_string(best_change) + " at best, tolerance " + std::to_string(is.tolerance) +
-                                   "; [coupling.implicit] stop_unconverged = true)");
-        unconverged.report(w + 1, report.iterations, best_change, is.tolerance);
-        if (best_change == report.change) break;
-        // Accept the best pass, not the last: run it once more so that both solvers end the window in its state.
-        iterate = unstacked(best, static_cast<Eigen::Index>(m), window);
-        replaying_best = true;
-        continue;
+                                   std::to_string(iteration->best_change()) + " at best, tolerance " +
+                                   std::to_string(is.tolerance) + "; [coupling.implicit] stop_unconverged = true)");
+        unconverged.report(w + 1, report.iterations, iteration->best_change(), is.tolerance);
       }
-      taken_answer = answer;
-      iterate = unstacked(acceleration->next(x, answer), static_cast<Eigen::Index>(m), window);
+      if (!decision.next) break;
+      iterate = unstacked(*decision.next, static_cast<Eigen::Index>(m), window);
     }
     if (implicit) fluid_start = iterate;
     const Time end = windows.window_end(w, report.iterations - 1);

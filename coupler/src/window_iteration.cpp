@@ -1,0 +1,40 @@
+#include "window_iteration.hpp"
+
+#include <utility>
+
+namespace mpsfem::coupler {
+
+WindowIteration::WindowIteration(const ImplicitSettings& settings, Acceleration& acceleration, Eigen::VectorXd carried_on)
+    : settings_(settings), acceleration_(acceleration), taken_(std::move(carried_on)) {
+  acceleration_.begin_window();
+}
+
+WindowIteration::Decision WindowIteration::answered(const Eigen::VectorXd& x, const Eigen::VectorXd& answer, double change,
+                                                    std::int64_t passes) {
+  taken_ = x;
+  if (change <= settings_.tolerance || replaying_best_) return {};
+  if (change < best_change_) best_change_ = change, best_ = x;
+  if (passes >= settings_.max_iterations) {  // a failed pass may step over the limit
+    if (best_change_ == change) return {std::nullopt, true};
+    // Accept the best pass, not the last: run it once more so that both solvers end the window in its state.
+    replaying_best_ = true;
+    return {best_, true};
+  }
+  taken_answer_ = answer;
+  return {acceleration_.next(x, answer), false};
+}
+
+std::optional<WindowIteration::Retry> WindowIteration::failed(const Eigen::VectorXd& x) {
+  if (retries_ == settings_.retries) return std::nullopt;
+  ++retries_;
+  // A quasi-Newton trial learnt from earlier passes may be far off in a new regime (an impact): first forget
+  // what was learnt and take the plain relaxation step from the last pass taken; after that, halve the change.
+  if (taken_answer_.size() != 0 && !relaxed_ && settings_.acceleration != AccelerationKind::Constant) {
+    relaxed_ = true;
+    acceleration_.restart();
+    return Retry{acceleration_.next(taken_, taken_answer_), "trying the relaxation step from the last pass it took"};
+  }
+  return Retry{taken_ + 0.5 * (x - taken_), "trying half the change"};
+}
+
+}  // namespace mpsfem::coupler
