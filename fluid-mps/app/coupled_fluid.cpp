@@ -96,13 +96,13 @@ Map CoupledFluid::advance(const protocol::Message& message) {
   std::vector<std::size_t> at = slots();
   for (std::size_t k = 0; k < at.size(); ++k) p.velocity[at[k]] = Vec2(velocity.at(k, 0), velocity.at(k, 1));
   // With [fluid] adaptive_time_step a substep that breaks the Courant limit (a splash at the body) is taken in
-  // pieces at the same body velocity; without, it stops the run with the diagnosis.
+  // pieces at the same body velocity; without, the pass fails with the diagnosis.
   StepReport report;
   try {
     report = simulation_->advance(dt_);
   } catch (const SimulationError& e) {
     // The window's start is intact (begin_window saved it), so under implicit coupling the coupler may try this
-    // window again with a smaller change of the motion. The pass is named: whether a trial or the converged
+    // window again with a gentler motion (protocol/SPEC.md). The pass is named: whether a trial or the converged
     // motion broke the fluid tells a bad coupling step from a bad fluid state.
     throw protocol::StepFailed(fmt::format("{} (coupling pass {} of the window from t = {:.6g} s)", e.what(), pass_,
                                            window_start_.time));
