@@ -1,7 +1,7 @@
 add_library(mpsfem_coupling src/particle_groups.cpp src/extrapolation.cpp src/hello_parsing.cpp src/settings.cpp
             src/recorder.cpp src/coupling_schedule.cpp src/acceleration.cpp src/window_iteration.cpp)
 target_include_directories(mpsfem_coupling PUBLIC src)
-target_link_libraries(mpsfem_coupling PUBLIC mpsfem_protocol mpsfem_case Eigen3::Eigen)
+target_link_libraries(mpsfem_coupling PUBLIC mpsfem_protocol mpsfem_case Eigen3::Eigen PRIVATE fmt::fmt)
 
 add_executable(mpsfem-coupler src/main.cpp)
 target_link_libraries(mpsfem-coupler PRIVATE mpsfem_coupling CLI11::CLI11)

@@ -5,6 +5,9 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "acceleration.hpp"
 #include "extrapolation.hpp"
@@ -169,6 +172,14 @@ class UnconvergedWarnings {
   int told_ = 0;
 };
 
+// Why the run stops at a window whose passes never came near each other, and what may help.
+std::string unusable_window(std::int64_t window, std::int64_t passes, double best, const ImplicitSettings& is) {
+  return fmt::format("window {} did not come within [coupling.implicit] unconverged_limit = {:g} in {} passes "
+                     "(relative change {:.3g} at best, tolerance {:g}): its load would not belong to its motion. A "
+                     "smaller [time] dt or [coupling] substeps may let it converge; unconverged_limit = 1 accepts it "
+                     "anyway", window, is.unconverged_limit, passes, best, is.tolerance);
+}
+
 }  // namespace
 
 void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interface, const ParticleGroups& groups,
@@ -237,7 +248,14 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
                                    std::to_string(report.iterations) + " iterations (relative change " +
                                    std::to_string(iteration->best_change()) + " at best, tolerance " +
                                    std::to_string(is.tolerance) + "; [coupling.implicit] stop_unconverged = true)");
-        unconverged.report(w + 1, report.iterations, iteration->best_change(), is.tolerance);
+        if (decision.unusable) throw std::runtime_error(unusable_window(w + 1, report.iterations, iteration->best_change(), is));
+        if (decision.second_round)
+          std::fprintf(stderr, "coupler: window %lld: no pass within [coupling.implicit] unconverged_limit = %.3g after %lld "
+                       "passes (best change %.3g); %lld more from the best pass, without the quasi-Newton history\n",
+                       static_cast<long long>(w + 1), is.unconverged_limit, static_cast<long long>(report.iterations),
+                       iteration->best_change(), static_cast<long long>(is.max_iterations));
+        else
+          unconverged.report(w + 1, report.iterations, iteration->best_change(), is.tolerance);
       }
       if (!decision.next) break;
       iterate = unstacked(*decision.next, static_cast<Eigen::Index>(m), window);

@@ -23,6 +23,7 @@ ImplicitSettings read_implicit(cases::Section& t) {
   s.relaxation = t.number_or("relaxation", s.relaxation, Bounds{0.0, 1.0, false, true});
   s.reuse_windows = t.integer_or("reuse_windows", s.reuse_windows, Bounds::between(0, 1000));
   s.stop_unconverged = t.flag_or("stop_unconverged", s.stop_unconverged);
+  s.unconverged_limit = t.number_or("unconverged_limit", s.unconverged_limit, Bounds::positive());
   s.retries = t.integer_or("retries", s.retries, Bounds::between(0, 50));
   t.finish();
   return s;

@@ -22,10 +22,13 @@ class WindowIteration {
   struct Decision {
     std::optional<Eigen::VectorXd> next;  // none: accept the pass just made
     bool gave_up = false;                 // the passes are spent now without convergence
+    bool second_round = false;            // ... above unconverged_limit: `next` begins another round
+    bool unusable = false;                // the second round ended above unconverged_limit too: stop the run
   };
   // The fluid took iterate `x`; the structure answered `answer`, `change` away; `passes` made so far.
   Decision answered(const Eigen::VectorXd& x, const Eigen::VectorXd& answer, double change, std::int64_t passes);
   double best_change() const { return best_change_; }
+  std::int64_t pass_limit() const { return pass_limit_; }
 
   struct Retry {
     Eigen::VectorXd iterate;
@@ -39,10 +42,12 @@ class WindowIteration {
   const ImplicitSettings& settings_;
   Acceleration& acceleration_;
   Eigen::VectorXd taken_, taken_answer_;  // the last iterate the fluid took, and the structure's answer to it
-  Eigen::VectorXd best_;                  // the iterate with the smallest change so far
+  Eigen::VectorXd best_, best_answer_;    // the iterate with the smallest change so far, and its answer
   double best_change_ = std::numeric_limits<double>::infinity();
   bool relaxed_ = false;  // a failed trial has been replaced by the plain relaxation step
   bool replaying_best_ = false;
+  bool second_round_ = false;
+  std::int64_t pass_limit_;
   std::int64_t retries_ = 0;
 };
 

@@ -56,22 +56,54 @@ TEST(WindowIteration, TheRetriesAreBounded) {
   EXPECT_EQ(iteration.retries(), 2);
 }
 
-// When the passes are spent, the best one is run once more and then accepted; a converged pass is accepted at once.
+// When the passes are spent (within unconverged_limit), the best one is run once more and then accepted; a converged pass is accepted at once.
 TEST(WindowIteration, AnUnconvergedWindowEndsAtItsBestPass) {
   const ImplicitSettings s = settings(3, 4);
   ConstantRelaxation constant(0.1);
   WindowIteration iteration(s, constant, v(0.0, 0.0));
-  EXPECT_TRUE(iteration.answered(v(1.0, 0.0), v(2.0, 0.0), 0.3, 1).next);
-  EXPECT_TRUE(iteration.answered(v(2.0, 0.0), v(2.1, 0.0), 0.1, 2).next);
-  const auto spent = iteration.answered(v(3.0, 0.0), v(2.0, 0.0), 0.2, 3);
+  EXPECT_TRUE(iteration.answered(v(1.0, 0.0), v(2.0, 0.0), 3e-3, 1).next);
+  EXPECT_TRUE(iteration.answered(v(2.0, 0.0), v(2.1, 0.0), 1e-3, 2).next);
+  const auto spent = iteration.answered(v(3.0, 0.0), v(2.0, 0.0), 2e-3, 3);
   EXPECT_TRUE(spent.gave_up);
   ASSERT_TRUE(spent.next);
   EXPECT_TRUE(spent.next->isApprox(v(2.0, 0.0)));
-  EXPECT_DOUBLE_EQ(iteration.best_change(), 0.1);
-  EXPECT_FALSE(iteration.answered(v(2.0, 0.0), v(2.1, 0.0), 0.1, 4).next);  // the replay is accepted
+  EXPECT_DOUBLE_EQ(iteration.best_change(), 1e-3);
+  EXPECT_FALSE(iteration.answered(v(2.0, 0.0), v(2.1, 0.0), 1e-3, 4).next);  // the replay is accepted
 
   WindowIteration converging(s, constant, v(0.0, 0.0));
   const auto done = converging.answered(v(1.0, 0.0), v(1.0, 0.0), 5e-5, 1);
   EXPECT_FALSE(done.next);
   EXPECT_FALSE(done.gave_up);
+}
+
+// A window whose passes never came within unconverged_limit: a second round starts with the relaxation step from
+// the best pass (the quasi-Newton history forgotten); when that round ends above the limit too, the window is
+// unusable. Below the limit, the second round's best is accepted as usual.
+TEST(WindowIteration, AWindowFarFromConvergingGetsASecondRoundThenStops) {
+  ImplicitSettings s = settings(2, 4);
+  s.unconverged_limit = 1e-2;
+  IqnIls iqn(0.1, 8);
+  WindowIteration iteration(s, iqn, v(0.0, 0.0));
+  EXPECT_TRUE(iteration.answered(v(1.0, 0.0), v(2.0, 0.0), 0.5, 1).next);
+  const auto second = iteration.answered(v(4.0, 0.0), v(1.0, 0.0), 0.6, 2);
+  EXPECT_TRUE(second.second_round);
+  EXPECT_FALSE(second.unusable);
+  ASSERT_TRUE(second.next);
+  EXPECT_TRUE(second.next->isApprox(v(1.1, 0.0)));  // 1 + 0.1 (2 - 1), not a quasi-Newton step
+  EXPECT_EQ(iteration.pass_limit(), 4);
+  EXPECT_TRUE(iteration.answered(v(1.1, 0.0), v(1.5, 0.0), 0.3, 3).next);
+  const auto spent = iteration.answered(v(1.2, 0.0), v(1.4, 0.0), 0.2, 4);
+  EXPECT_TRUE(spent.unusable);
+  EXPECT_FALSE(spent.next);
+  EXPECT_DOUBLE_EQ(iteration.best_change(), 0.2);
+
+  WindowIteration recovering(s, iqn, v(0.0, 0.0));
+  EXPECT_TRUE(recovering.answered(v(1.0, 0.0), v(2.0, 0.0), 0.5, 1).next);
+  EXPECT_TRUE(recovering.answered(v(2.0, 0.0), v(1.0, 0.0), 0.5, 2).second_round);
+  EXPECT_TRUE(recovering.answered(v(1.1, 0.0), v(1.2, 0.0), 0.005, 3).next);
+  const auto accepted = recovering.answered(v(1.15, 0.0), v(1.3, 0.0), 0.008, 4);
+  EXPECT_TRUE(accepted.gave_up);
+  EXPECT_FALSE(accepted.unusable);
+  ASSERT_TRUE(accepted.next);
+  EXPECT_TRUE(accepted.next->isApprox(v(1.1, 0.0)));  // the best pass, run once more
 }
