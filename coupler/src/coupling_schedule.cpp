@@ -242,20 +242,19 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
       recorder.iteration(windows.window_end(w, iter), report.change);
       if (!implicit) break;
       const WindowIteration::Decision decision = iteration->answered(x, answer, report.change, report.iterations);
+      if (decision.unusable) throw std::runtime_error(unusable_window(w + 1, report.iterations, iteration->best_change(), is));
+      if (decision.second_round)
+        std::fprintf(stderr, "coupler: window %lld: no pass within [coupling.implicit] unconverged_limit = %.3g after %lld "
+                     "passes (best change %.3g); %lld more from the best pass, without the quasi-Newton history\n",
+                     static_cast<long long>(w + 1), is.unconverged_limit, static_cast<long long>(report.iterations),
+                     iteration->best_change(), static_cast<long long>(is.max_iterations));
       if (decision.gave_up) {
         if (is.stop_unconverged)
           throw std::runtime_error("window " + std::to_string(w + 1) + " did not converge in " +
                                    std::to_string(report.iterations) + " iterations (relative change " +
                                    std::to_string(iteration->best_change()) + " at best, tolerance " +
                                    std::to_string(is.tolerance) + "; [coupling.implicit] stop_unconverged = true)");
-        if (decision.unusable) throw std::runtime_error(unusable_window(w + 1, report.iterations, iteration->best_change(), is));
-        if (decision.second_round)
-          std::fprintf(stderr, "coupler: window %lld: no pass within [coupling.implicit] unconverged_limit = %.3g after %lld "
-                       "passes (best change %.3g); %lld more from the best pass, without the quasi-Newton history\n",
-                       static_cast<long long>(w + 1), is.unconverged_limit, static_cast<long long>(report.iterations),
-                       iteration->best_change(), static_cast<long long>(is.max_iterations));
-        else
-          unconverged.report(w + 1, report.iterations, iteration->best_change(), is.tolerance);
+        unconverged.report(w + 1, report.iterations, iteration->best_change(), is.tolerance);
       }
       if (!decision.next) break;
       iterate = unstacked(*decision.next, static_cast<Eigen::Index>(m), window);

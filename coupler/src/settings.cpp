@@ -24,6 +24,7 @@ ImplicitSettings read_implicit(cases::Section& t) {
   s.reuse_windows = t.integer_or("reuse_windows", s.reuse_windows, Bounds::between(0, 1000));
   s.stop_unconverged = t.flag_or("stop_unconverged", s.stop_unconverged);
   s.unconverged_limit = t.number_or("unconverged_limit", s.unconverged_limit, Bounds::positive());
+  s.second_round_after = t.integer_or("second_round_after", s.second_round_after, Bounds::between(1, 10000));
   s.retries = t.integer_or("retries", s.retries, Bounds::between(0, 50));
   t.finish();
   return s;

@@ -22,10 +22,13 @@ struct ImplicitSettings {
   double relaxation = 0.1;       // constant omega; Aitken's and IQN-ILS's first step
   std::int64_t reuse_windows = 8;  // IQN-ILS: earlier windows whose residual differences are kept
   bool stop_unconverged = false;
-  // The largest change at which a window that has spent its passes is still accepted (its best pass). Above it
-  // the window gets a second round of passes with the quasi-Newton history dropped, then the run stops. Measured
-  // on benchmark 4: stalled but usable windows end at 3e-4 to 5e-3; the ones that kicked the plate at 5-11%.
+  // The largest change at which a window that has spent its passes is still accepted (its best pass). A window
+  // with no pass within it after second_round_after passes gets a second round of max_iterations passes with the
+  // quasi-Newton history dropped; above it at the end of that round the run stops. Measured on benchmark 4:
+  // stalled but usable windows end at 3e-4 to 5e-3, the ones that kicked the plate at 5-11%; of 9 second rounds
+  // after 30 passes all converged in 6-7, and in 6 of them passes 11-30 had not improved on the best of 1-10.
   double unconverged_limit = 1e-2;
+  std::int64_t second_round_after = 10;
   std::int64_t retries = 4;  // a pass the fluid cannot take is tried again with half the change, this often per window
 };
 

@@ -1,5 +1,6 @@
 #include "window_iteration.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace mpsfem::coupler {
@@ -14,19 +15,20 @@ WindowIteration::Decision WindowIteration::answered(const Eigen::VectorXd& x, co
   taken_ = x;
   if (change <= settings_.tolerance || replaying_best_) return {};
   if (change < best_change_) best_change_ = change, best_ = x, best_answer_ = answer;
+  const bool far = best_change_ > settings_.unconverged_limit;
+  if (far && !second_round_ && passes >= std::min(settings_.second_round_after, pass_limit_)) {
+    // Going on hands the structure, at best, a load the fluid gave to a motion far from its answer, and the
+    // added-mass compensation follows that motion. The update learnt from stale differences is the likely
+    // culprit (in benchmark 4 the first quasi-Newton trial was 4 times further off than the prediction, and
+    // passes 11-30 mostly gained nothing): start again from the best pass with the plain relaxation step.
+    second_round_ = true;
+    pass_limit_ = passes + settings_.max_iterations;
+    acceleration_.restart();
+    taken_ = best_, taken_answer_ = best_answer_, relaxed_ = true;  // a failure now halves towards the best
+    return {acceleration_.next(best_, best_answer_), false, true};
+  }
   if (passes >= pass_limit_) {  // a failed pass may step over the limit
-    if (best_change_ > settings_.unconverged_limit) {
-      if (second_round_) return {std::nullopt, true, false, true};
-      // Accepting such a pass hands the structure a load the fluid gave to a motion far from its answer, and the
-      // added-mass compensation follows that motion. The update learnt from stale differences is the likely
-      // culprit (in benchmark 4 the first quasi-Newton trial was 4 times further off than the prediction):
-      // start again from the best pass with the plain relaxation step.
-      second_round_ = true;
-      pass_limit_ += settings_.max_iterations;
-      acceleration_.restart();
-      taken_ = best_, taken_answer_ = best_answer_, relaxed_ = true;  // a failure now halves towards the best
-      return {acceleration_.next(best_, best_answer_), true, true};
-    }
+    if (far) return {std::nullopt, false, false, true};
     if (best_change_ == change) return {std::nullopt, true};
     // Accept the best pass, not the last: run it once more so that both solvers end the window in its state.
     replaying_best_ = true;

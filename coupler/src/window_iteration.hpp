@@ -21,8 +21,8 @@ class WindowIteration {
 
   struct Decision {
     std::optional<Eigen::VectorXd> next;  // none: accept the pass just made
-    bool gave_up = false;                 // the passes are spent now without convergence
-    bool second_round = false;            // ... above unconverged_limit: `next` begins another round
+    bool gave_up = false;                 // the passes are spent now without convergence, within unconverged_limit
+    bool second_round = false;            // no pass within unconverged_limit yet: `next` begins a second round
     bool unusable = false;                // the second round ended above unconverged_limit too: stop the run
   };
   // The fluid took iterate `x`; the structure answered `answer`, `change` away; `passes` made so far.

@@ -87,7 +87,7 @@ TEST(WindowIteration, AWindowFarFromConvergingGetsASecondRoundThenStops) {
   EXPECT_TRUE(iteration.answered(v(1.0, 0.0), v(2.0, 0.0), 0.5, 1).next);
   const auto second = iteration.answered(v(4.0, 0.0), v(1.0, 0.0), 0.6, 2);
   EXPECT_TRUE(second.second_round);
-  EXPECT_FALSE(second.unusable);
+  EXPECT_FALSE(second.gave_up || second.unusable);
   ASSERT_TRUE(second.next);
   EXPECT_TRUE(second.next->isApprox(v(1.1, 0.0)));  // 1 + 0.1 (2 - 1), not a quasi-Newton step
   EXPECT_EQ(iteration.pass_limit(), 4);
@@ -106,4 +106,27 @@ TEST(WindowIteration, AWindowFarFromConvergingGetsASecondRoundThenStops) {
   EXPECT_FALSE(accepted.unusable);
   ASSERT_TRUE(accepted.next);
   EXPECT_TRUE(accepted.next->isApprox(v(1.1, 0.0)));  // the best pass, run once more
+}
+
+// The second round starts after second_round_after passes when none came within unconverged_limit, not only
+// once max_iterations are spent; a window that has come within the limit iterates on.
+TEST(WindowIteration, TheSecondRoundStartsAfterSecondRoundAfterPasses) {
+  ImplicitSettings s = settings(30, 4);
+  s.unconverged_limit = 1e-2;
+  s.second_round_after = 3;
+  ConstantRelaxation constant(0.5);
+  WindowIteration far(s, constant, v(0.0, 0.0));
+  EXPECT_FALSE(far.answered(v(1.0, 0.0), v(2.0, 0.0), 0.5, 1).second_round);
+  EXPECT_FALSE(far.answered(v(1.5, 0.0), v(1.6, 0.0), 0.05, 2).second_round);
+  const auto third = far.answered(v(1.55, 0.0), v(2.55, 0.0), 0.4, 3);
+  EXPECT_TRUE(third.second_round);
+  ASSERT_TRUE(third.next);
+  EXPECT_TRUE(third.next->isApprox(v(1.55, 0.0)));  // 1.5 + 0.5 (1.6 - 1.5): from the best pass
+  EXPECT_EQ(far.pass_limit(), 33);
+
+  WindowIteration near(s, constant, v(0.0, 0.0));
+  near.answered(v(1.0, 0.0), v(2.0, 0.0), 0.5, 1);
+  near.answered(v(1.5, 0.0), v(1.51, 0.0), 5e-3, 2);
+  EXPECT_FALSE(near.answered(v(1.505, 0.0), v(1.52, 0.0), 8e-3, 3).second_round);
+  EXPECT_EQ(near.pass_limit(), 30);
 }
