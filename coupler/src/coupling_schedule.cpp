@@ -174,10 +174,10 @@ class UnconvergedWarnings {
 
 // Why the run stops at a window whose passes never came near each other, and what may help.
 std::string unusable_window(std::int64_t window, std::int64_t passes, double best, const ImplicitSettings& is) {
-  return fmt::format("window {} did not come within [coupling.implicit] unconverged_limit = {:g} in {} passes "
-                     "(relative change {:.3g} at best, tolerance {:g}): its load would not belong to its motion. A "
-                     "smaller [time] dt or [coupling] substeps may let it converge; unconverged_limit = 1 accepts it "
-                     "anyway", window, is.unconverged_limit, passes, best, is.tolerance);
+  return fmt::format("window {} did not converge: no pass came within [coupling.implicit] unconverged_limit = {:g} "
+                     "in {} passes (relative change {:.3g} at best, tolerance {:g}): its load would not belong to its "
+                     "motion. A smaller [time] dt or [coupling] substeps may let it converge; a larger unconverged_limit "
+                     "accepts it anyway", window, is.unconverged_limit, passes, best, is.tolerance);
 }
 
 }  // namespace

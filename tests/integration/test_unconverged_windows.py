@@ -68,7 +68,7 @@ def test_a_window_far_from_converging_stops_the_run_after_a_second_round(tmp_pat
                      fluid={"fake": {"added_mass": 30.0}})
     result = launch(write_case(tmp_path / "case.toml", case), tmp_path / "run")
     assert result.returncode != 0 and "coupler stopped first (exit 3)" in result.stderr, result.stderr
-    assert f"window 1 did not come within [coupling.implicit] unconverged_limit = 0.01 in {2 * PASSES} passes" in result.stderr
+    assert f"window 1 did not converge: no pass came within [coupling.implicit] unconverged_limit = 0.01 in {2 * PASSES} passes" in result.stderr
     assert f"window 1: no pass within [coupling.implicit] unconverged_limit = 0.01 after {PASSES} passes" in result.stderr
     with open_recording(tmp_path / "run") as f:
         change = f["iterations/change"][()]
