@@ -23,9 +23,8 @@ WindowIteration::Decision WindowIteration::answered(const Eigen::VectorXd& x, co
     // passes 11-30 mostly gained nothing): start again from the best pass with the plain relaxation step.
     second_round_ = true;
     pass_limit_ = passes + settings_.max_iterations;
-    acceleration_.restart();
-    taken_ = best_, taken_answer_ = best_answer_, relaxed_ = true;  // a failure now halves towards the best
-    return {acceleration_.next(best_, best_answer_), false, true};
+    taken_ = best_, taken_answer_ = best_answer_;  // a failure now halves towards the best
+    return {relaxation_step_from(best_, best_answer_), false, true};
   }
   if (passes >= pass_limit_) {  // a failed pass may step over the limit
     if (far) return {std::nullopt, false, false, true};
@@ -43,12 +42,15 @@ std::optional<WindowIteration::Retry> WindowIteration::failed(const Eigen::Vecto
   ++retries_;
   // A quasi-Newton trial learnt from earlier passes may be far off in a new regime (an impact): first forget
   // what was learnt and take the plain relaxation step from the last pass taken; after that, halve the change.
-  if (taken_answer_.size() != 0 && !relaxed_ && settings_.acceleration != AccelerationKind::Constant) {
-    relaxed_ = true;
-    acceleration_.restart();
-    return Retry{acceleration_.next(taken_, taken_answer_), "trying the relaxation step from the last pass it took"};
-  }
+  if (taken_answer_.size() != 0 && !relaxed_ && settings_.acceleration != AccelerationKind::Constant)
+    return Retry{relaxation_step_from(taken_, taken_answer_), "trying the relaxation step from the last pass it took"};
   return Retry{taken_ + 0.5 * (x - taken_), "trying half the change"};
+}
+
+Eigen::VectorXd WindowIteration::relaxation_step_from(const Eigen::VectorXd& x, const Eigen::VectorXd& answer) {
+  relaxed_ = true;
+  acceleration_.restart();
+  return acceleration_.next(x, answer);
 }
 
 }  // namespace mpsfem::coupler

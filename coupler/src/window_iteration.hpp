@@ -39,12 +39,16 @@ class WindowIteration {
   std::int64_t retries() const { return retries_; }
 
  private:
+  // Forget what the acceleration learnt (this window's and earlier ones') and take the plain relaxation step
+  // from a pass the fluid took.
+  Eigen::VectorXd relaxation_step_from(const Eigen::VectorXd& x, const Eigen::VectorXd& answer);
+
   const ImplicitSettings& settings_;
   Acceleration& acceleration_;
   Eigen::VectorXd taken_, taken_answer_;  // the last iterate the fluid took, and the structure's answer to it
   Eigen::VectorXd best_, best_answer_;    // the iterate with the smallest change so far, and its answer
   double best_change_ = std::numeric_limits<double>::infinity();
-  bool relaxed_ = false;  // a failed trial has been replaced by the plain relaxation step
+  bool relaxed_ = false;  // the plain relaxation step has replaced a trial or begun the second round
   bool replaying_best_ = false;
   bool second_round_ = false;
   std::int64_t pass_limit_;
