@@ -200,11 +200,16 @@ int main(int argc, char** argv) {
     }
   std::string solver_list;
   for (const std::string& name : solvers) solver_list += (solver_list.empty() ? "" : ", ") + name;
-  fmt::print("MPS fluid benchmark: still-water tank, l0 = {} m, dt = 2e-4 s, PPE {} at {:g}; {} untimed + {} timed "
+#ifdef MPSFEM_HAVE_HYPRE
+  const std::string amg_library = std::string(" (cg-amg: ") + hypre_build() + ")";
+#else
+  const std::string amg_library;
+#endif
+  fmt::print("MPS fluid benchmark: still-water tank, l0 = {} m, dt = 2e-4 s, PPE {} at {:g}{}; {} untimed + {} timed "
              "steps per run.\nTimings are wall clock on whatever machine this runs on: on a shared machine they are "
              "noisy (rerun, compare only runs of one session).\nmem/particle: peak resident set (VmHWM) above the "
              "start-up level, divided by the particle count; runs go from small to large, so it is each run's peak.\n\n",
-             kSpacing, solver_list, FluidSettings{}.ppe_tolerance, warmup, steps);
+             kSpacing, solver_list, FluidSettings{}.ppe_tolerance, amg_library, warmup, steps);
   std::fflush(stdout);
   fmt::print("ms_setup: the PPE solver's set-up per step (part of ms_solve); setups: timed steps whose preconditioner "
              "was built for them (the others kept an earlier one).\n");

@@ -468,9 +468,14 @@ class AmgCgSolver final : public PressureSolver {
     double* in = hierarchy_->rhs();
     const int n = static_cast<int>(r.size());
     if (identity_map_) {
-      std::memcpy(in, r.data(), sizeof(double) * static_cast<std::size_t>(n));
+      const double* rs = r.data();
+#pragma omp parallel for schedule(static)
+      for (int k = 0; k < n; ++k) in[k] = rs[k];
       hierarchy_->apply();
-      std::memcpy(z.data(), hierarchy_->solution(), sizeof(double) * static_cast<std::size_t>(n));
+      const double* out = hierarchy_->solution();
+      double* zs = z.data();
+#pragma omp parallel for schedule(static)
+      for (int k = 0; k < n; ++k) zs[k] = out[k];
       return;
     }
     const int* outer = a.outerIndexPtr();
@@ -496,34 +501,62 @@ class AmgCgSolver final : public PressureSolver {
   }
 
   // Preconditioned CG from x to |b - A x| <= tolerance |b| (checked on the recurrence residual, then on the
-  // true one). Returns whether it converged; iterations counts the preconditioned steps.
+  // true one). Returns whether it converged; iterations counts the preconditioned steps. The vector updates run on
+  // all OpenMP threads, as the SpMV does (Eigen's own are serial: about 1 ms of each 6.6 ms iteration at 77k
+  // unknowns on 2 threads).
   bool conjugate_gradients(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, int limit,
                            int& iterations) {
     const double bound = tolerance_ * tolerance_ * b.squaredNorm();
-    const Eigen::Index n = a.rows();
+    const int n = static_cast<int>(a.rows());
     r_.resize(n);
     z_.resize(n);
     p_.resize(n);
     q_.resize(n);
+    double* r = r_.data();
+    double* z = z_.data();
+    double* p = p_.data();
+    double* q = q_.data();
+    double* xs = x.data();
     iterations = 0;
     for (int attempt = 0; attempt < 2; ++attempt) {  // a second pass only where the recurrence drifted
       r_.noalias() = a * x;  // Eigen runs a row-major SpMV on all OpenMP threads
-      r_ = b - r_;
-      if (r_.squaredNorm() <= bound) return true;
+      double rr = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : rr)
+      for (int i = 0; i < n; ++i) {
+        r[i] = b[i] - r[i];
+        rr += r[i] * r[i];
+      }
+      if (rr <= bound) return true;
       if (iterations >= limit) return false;
       precondition(a, r_, z_);
-      p_ = z_;
-      double rz = r_.dot(z_);
+      double rz = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : rz)
+      for (int i = 0; i < n; ++i) {
+        p[i] = z[i];
+        rz += r[i] * z[i];
+      }
       while (iterations < limit) {
         q_.noalias() = a * p_;
-        const double alpha = rz / p_.dot(q_);
-        x += alpha * p_;
-        r_ -= alpha * q_;
+        double pq = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : pq)
+        for (int i = 0; i < n; ++i) pq += p[i] * q[i];
+        const double alpha = rz / pq;
+        rr = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : rr)
+        for (int i = 0; i < n; ++i) {
+          xs[i] += alpha * p[i];
+          r[i] -= alpha * q[i];
+          rr += r[i] * r[i];
+        }
         ++iterations;
-        if (r_.squaredNorm() <= bound) break;
+        if (rr <= bound) break;
         precondition(a, r_, z_);
-        const double rz_next = r_.dot(z_);
-        p_ = z_ + (rz_next / rz) * p_;
+        double rz_next = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : rz_next)
+        for (int i = 0; i < n; ++i) rz_next += r[i] * z[i];
+        const double beta = rz_next / rz;
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
         rz = rz_next;
       }
     }
@@ -556,6 +589,14 @@ class AmgCgSolver final : public PressureSolver {
 };
 
 }  // namespace
+
+const char* hypre_build() {
+#ifdef HYPRE_USING_OPENMP
+  return "hypre " HYPRE_RELEASE_VERSION " with OpenMP";
+#else
+  return "hypre " HYPRE_RELEASE_VERSION " without OpenMP";
+#endif
+}
 
 std::unique_ptr<PressureSolver> make_hypre_amg_solver(double tolerance, int max_iterations) {
   return std::make_unique<AmgCgSolver>(tolerance, max_iterations);

@@ -47,6 +47,9 @@ double relative_residual(const SparseMatrix& a, const Eigen::VectorXd& b, const 
 #ifdef MPSFEM_HAVE_HYPRE
 std::unique_ptr<PressureSolver> make_hypre_amg_solver(double tolerance, int max_iterations);        // "cg-amg"
 std::unique_ptr<PressureSolver> make_hypre_fresh_amg_solver(double tolerance, int max_iterations);  // "cg-amg-fresh"
+// The hypre this build links, e.g. "hypre 2.26.0 with OpenMP" (Debian's: "... without OpenMP": the V-cycle runs on
+// one thread), for benchmark headers.
+const char* hypre_build();
 #endif
 
 }  // namespace mpsfem::fluid
