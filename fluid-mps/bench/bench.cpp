@@ -10,7 +10,8 @@
 // default 1), --sizes a,b,... (approximate particle counts), --threads a,b,... (default 1,2),
 // --solver NAME[,NAME..] (the runs' pressure solvers, default the library default; with several,
 // each size and thread count runs them one after the other, so compare them as ratios within
-// one run), --trace (one line per timed step: unknowns, PPE set-up, iterations, solve time and
+// one run), --tolerance T (the PPE's relative tolerance, default the library's 1e-8; the solver
+// comparison uses it too), --trace (one line per timed step: unknowns, PPE set-up, iterations, solve time and
 // whether the preconditioner was built for that step or kept from an earlier one), --runs-only
 // (the runs' table only: no solver comparison, no tolerance sweep).
 #include "mpsfem/fluid/free_surface.hpp"
@@ -82,10 +83,11 @@ struct RunFigures {
 };
 
 RunFigures time_run(int target, int threads, int warmup, int steps, double baseline_bytes, const std::string& solver,
-                    bool trace) {
+                    double tolerance, bool trace) {
   omp_set_num_threads(threads);
   FluidSettings settings;
   settings.ppe_solver = solver;
+  settings.ppe_tolerance = tolerance;
   Particles particles = still_tank(target, settings);
   RunFigures f;
   f.particles = particles.size();
@@ -175,6 +177,7 @@ std::vector<std::string> parse_names(const std::string& text) {
 int main(int argc, char** argv) {
   int steps = 2, warmup = 1;
   bool trace = false, runs_only = false;
+  double tolerance = FluidSettings{}.ppe_tolerance;
   std::vector<std::string> solvers{FluidSettings{}.ppe_solver};
   std::vector<int> sizes{20000, 40000, 80000, 160000}, thread_counts{1, 2};
   for (int a = 1; a < argc; ++a) {
@@ -185,11 +188,12 @@ int main(int argc, char** argv) {
     else if (arg == "--sizes" && has_value) sizes = parse_list(argv[++a]);
     else if (arg == "--threads" && has_value) thread_counts = parse_list(argv[++a]);
     else if (arg == "--solver" && has_value) solvers = parse_names(argv[++a]);
+    else if (arg == "--tolerance" && has_value) tolerance = std::stod(argv[++a]);
     else if (arg == "--trace") trace = true;
     else if (arg == "--runs-only") runs_only = true;
     else {
       fmt::print(stderr, "usage: mpsfem-fluid-bench [--steps N] [--warmup N] [--sizes a,b,..] [--threads a,b,..] "
-                         "[--solver NAME[,NAME..]] [--trace] [--runs-only]\n");
+                         "[--solver NAME[,NAME..]] [--tolerance T] [--trace] [--runs-only]\n");
       return 2;
     }
   }
@@ -209,7 +213,7 @@ int main(int argc, char** argv) {
              "steps per run.\nTimings are wall clock on whatever machine this runs on: on a shared machine they are "
              "noisy (rerun, compare only runs of one session).\nmem/particle: peak resident set (VmHWM) above the "
              "start-up level, divided by the particle count; runs go from small to large, so it is each run's peak.\n\n",
-             kSpacing, solver_list, FluidSettings{}.ppe_tolerance, amg_library, warmup, steps);
+             kSpacing, solver_list, tolerance, amg_library, warmup, steps);
   std::fflush(stdout);
   fmt::print("ms_setup: the PPE solver's set-up per step (part of ms_solve); setups: timed steps whose preconditioner "
              "was built for them (the others kept an earlier one).\n");
@@ -220,7 +224,7 @@ int main(int argc, char** argv) {
   for (int target : sizes)
     for (int threads : thread_counts)
       for (const std::string& solver : solvers) {
-        const RunFigures f = time_run(target, threads, warmup, steps, baseline, solver, trace);
+        const RunFigures f = time_run(target, threads, warmup, steps, baseline, solver, tolerance, trace);
         fmt::print("{:>12} {:>9} {:>8} {:>7} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>7} {:>10.2f} {:>10.2f} {:>9.1f} "
                    "{:>8.2f} {:>13.0f}\n",
                    solver, f.particles, f.unknowns, threads, f.neighbours, f.assembly, f.solve, f.setup, f.setups,
@@ -233,7 +237,6 @@ int main(int argc, char** argv) {
   // Solver comparison: one system, each solver at the same relative tolerance, from a cold start (x = 0)
   // and, for the iterative ones, from the previous step's pressure as in a run.
   const int target = sizes.size() > 1 ? sizes[1] : sizes.front();
-  const double tolerance = FluidSettings{}.ppe_tolerance;
   const Snapshot snapshot = pressure_system(target, warmup);
   fmt::print("\nPPE solvers on one pressure system of the ~{} particle tank ({} unknowns, {} nonzeros), relative "
              "tolerance {:g}, {} thread(s):\n",
