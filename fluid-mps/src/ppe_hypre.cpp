@@ -189,6 +189,19 @@ class FreshAmgSolver final : public PressureSolver {
 };
 
 
+// On all OpenMP threads: Eigen runs its vector operations on one.
+double parallel_dot(const double* x, const double* y, int n) {
+  double sum = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : sum)
+  for (int i = 0; i < n; ++i) sum += x[i] * y[i];
+  return sum;
+}
+
+void parallel_copy(const double* from, double* to, int n) {
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) to[i] = from[i];
+}
+
 double ms_since(std::chrono::steady_clock::time_point begin) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
 }
@@ -468,14 +481,9 @@ class AmgCgSolver final : public PressureSolver {
     double* in = hierarchy_->rhs();
     const int n = static_cast<int>(r.size());
     if (identity_map_) {
-      const double* rs = r.data();
-#pragma omp parallel for schedule(static)
-      for (int k = 0; k < n; ++k) in[k] = rs[k];
+      parallel_copy(r.data(), in, n);
       hierarchy_->apply();
-      const double* out = hierarchy_->solution();
-      double* zs = z.data();
-#pragma omp parallel for schedule(static)
-      for (int k = 0; k < n; ++k) zs[k] = out[k];
+      parallel_copy(hierarchy_->solution(), z.data(), n);
       return;
     }
     const int* outer = a.outerIndexPtr();
@@ -529,18 +537,11 @@ class AmgCgSolver final : public PressureSolver {
       if (rr <= bound) return true;
       if (iterations >= limit) return false;
       precondition(a, r_, z_);
-      double rz = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : rz)
-      for (int i = 0; i < n; ++i) {
-        p[i] = z[i];
-        rz += r[i] * z[i];
-      }
+      parallel_copy(z, p, n);
+      double rz = parallel_dot(r, z, n);
       while (iterations < limit) {
         q_.noalias() = a * p_;
-        double pq = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : pq)
-        for (int i = 0; i < n; ++i) pq += p[i] * q[i];
-        const double alpha = rz / pq;
+        const double alpha = rz / parallel_dot(p, q, n);
         rr = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : rr)
         for (int i = 0; i < n; ++i) {
@@ -551,9 +552,7 @@ class AmgCgSolver final : public PressureSolver {
         ++iterations;
         if (rr <= bound) break;
         precondition(a, r_, z_);
-        double rz_next = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : rz_next)
-        for (int i = 0; i < n; ++i) rz_next += r[i] * z[i];
+        const double rz_next = parallel_dot(r, z, n);
         const double beta = rz_next / rz;
 #pragma omp parallel for schedule(static)
         for (int i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
