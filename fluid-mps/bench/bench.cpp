@@ -10,7 +10,7 @@
 // default 1), --sizes a,b,... (approximate particle counts), --threads a,b,... (default 1,2),
 // --solver NAME[,NAME..] (the runs' pressure solvers, default the library default; with several,
 // each size and thread count runs them one after the other, so compare them as ratios within
-// one run), --tolerance T (the PPE's relative tolerance, default the library's 1e-8; the solver
+// one run), --tolerance T (the PPE's relative tolerance, default the library's 1e-6; the solver
 // comparison uses it too), --trace (one line per timed step: unknowns, PPE set-up, iterations, solve time and
 // whether the preconditioner was built for that step or kept from an earlier one), --runs-only
 // (the runs' table only: no solver comparison, no tolerance sweep).

@@ -72,7 +72,7 @@ def test_resumed_run_matches_a_straight_run_and_skips_a_broken_snapshot(tmp_path
     a, b = last_snapshot(straight), last_snapshot(resumed)
     assert abs(a["time"] - 0.16) < 1e-9 and abs(b["time"] - 0.16) < 1e-9
     assert (a["body"] == -2).sum() > 0 and np.array_equal(a["body"], b["body"])  # the paddle kept its tag
-    # The only difference is the pressure solver's tolerance (1e-8) carried over 100 steps.
+    # The only difference is the pressure solver's tolerance (the default 1e-6) carried over 100 steps.
     assert np.abs(a["position"] - b["position"]).max() < 1e-6
     assert np.abs(a["pressure"] - b["pressure"]).max() < 1e-4 * np.abs(a["pressure"]).max()
 
