@@ -11,7 +11,6 @@ add_library(mpsfem_fluid
   src/pair_stabilization.cpp
   src/pressure_poisson.cpp
   src/ppe_solvers.cpp
-  src/symmetric_matrix.cpp
   src/dummy_pressure.cpp
   src/pressure_gradient.cpp
   src/time_step.cpp
@@ -26,7 +25,7 @@ target_include_directories(mpsfem_fluid PUBLIC include)
 # The pressure solvers' sparse matrix-vector products: with the sums allowed to be reordered the compiler keeps
 # several partial sums per row instead of one chain of dependent additions (a chain costs one add latency per
 # matrix entry: measured on the 80k-particle benchmark, the solve took 20-25% longer with it).
-set_source_files_properties(src/ppe_solvers.cpp src/ppe_hypre.cpp src/symmetric_matrix.cpp PROPERTIES
+set_source_files_properties(src/ppe_solvers.cpp src/ppe_hypre.cpp PROPERTIES
   COMPILE_OPTIONS "-fassociative-math;-fno-signed-zeros;-fno-trapping-math")
 target_link_libraries(mpsfem_fluid PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX mpsfem_case PRIVATE cholmod fmt::fmt)
 
@@ -108,9 +107,6 @@ fluid_test(wavemaker fluid)
 # Short coarse wave tank (3 m, l0 = 0.05 m, 7 s): wave height at a gauge against Biesel, sponge absorption.
 # About 40 s of CPU: default suite (the issue asks for a wavemaker and sponge check there).
 fluid_test(wave_tank fluid)
-
-# The upper-triangle matrix-vector product of the CG loop against the full one, 1-4 threads (default suite).
-fluid_test(symmetric_matrix fluid)
 
 # Every pressure solver against CHOLMOD over consecutive steps (state kept between steps; default suite, seconds).
 fluid_test(ppe_solvers fluid)

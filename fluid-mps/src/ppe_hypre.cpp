@@ -1,9 +1,9 @@
 // The BoomerAMG solvers, on one process. hypre needs MPI: the first solver made initialises it as a
 // singleton (no mpirun needed; the program stays a plain process) unless the program already did.
 //
-// "cg-amg": our conjugate gradients on the current matrix (products of its upper triangle on all OpenMP threads:
-// symmetric_matrix.hpp), one BoomerAMG V-cycle per iteration as the preconditioner (on all threads where hypre
-// was built with OpenMP, as ./mpsfem setup builds it; Debian's runs on one). Measured on the
+// "cg-amg": our conjugate gradients on the current matrix (Eigen's SpMV and our vector updates on all OpenMP
+// threads), one BoomerAMG V-cycle per iteration as the preconditioner (on all threads where hypre was built with
+// OpenMP, as ./mpsfem setup builds it; Debian's runs on one). Measured on the
 // still tanks (fluid-mps/CASE.md, Benchmark), three choices make it several times cheaper than
 // "cg-amg-fresh":
 //  - the hierarchy is built on a sparsified copy of the matrix: the Laplacian's radius of 4 l0 gives
@@ -22,7 +22,6 @@
 // The ParCSR matrix and vectors are filled directly (hypre's internal headers): the IJ interface took 30-50 ms
 // per set-up at 38k unknowns, a third of the set-up.
 #include "mpsfem/fluid/ppe_solvers.hpp"
-#include "mpsfem/fluid/symmetric_matrix.hpp"
 
 // The C interface of MPI only (Open MPI's mpi.h otherwise pulls in its C++ bindings library).
 #define OMPI_SKIP_MPICXX 1
@@ -527,10 +526,9 @@ class AmgCgSolver final : public PressureSolver {
     double* p = p_.data();
     double* q = q_.data();
     double* xs = x.data();
-    upper_.assign(a);
     iterations = 0;
     for (int attempt = 0; attempt < 2; ++attempt) {  // a second pass only where the recurrence drifted
-      upper_.multiply(xs, r);
+      r_.noalias() = a * x;  // Eigen runs a row-major SpMV on all OpenMP threads
       double rr = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : rr)
       for (int i = 0; i < n; ++i) {
@@ -543,7 +541,7 @@ class AmgCgSolver final : public PressureSolver {
       parallel_copy(z, p, n);
       double rz = parallel_dot(r, z, n);
       while (iterations < limit) {
-        upper_.multiply(p, q);
+        q_.noalias() = a * p_;
         const double alpha = rz / parallel_dot(p, q, n);
         rr = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : rr)
@@ -562,7 +560,7 @@ class AmgCgSolver final : public PressureSolver {
         rz = rz_next;
       }
     }
-    upper_.multiply(xs, r);
+    r_.noalias() = a * x;
     return (b - r_).squaredNorm() <= bound;
   }
 
@@ -588,7 +586,6 @@ class AmgCgSolver final : public PressureSolver {
   std::vector<std::vector<int>> sampled_columns_;
   std::vector<std::vector<double>> sampled_values_;
   Eigen::VectorXd diagonal_, r_, z_, p_, q_;
-  SymmetricUpper upper_;  // the products of the CG loop (the precondition()'s Jacobi steps read a's rows)
 };
 
 }  // namespace
