@@ -1,5 +1,5 @@
 """mpsfem_launch.wave_analysis on synthetic signals: the harmonic fit recovers height, phase and the second
-harmonic, the zero-crossing period the period, and the two-gauge separation a known reflection coefficient;
+harmonic, the phase drift the period, and the two-gauge separation a known reflection coefficient;
 a wrong gauge distance or a swapped gauge order gives a wrong answer (so the conventions are pinned)."""
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ from mpsfem_launch.wave_analysis import (
     separate_incident_reflected,
     steady_window,
     wavenumber,
+    phase_drift_period,
     wrap,
-    zero_crossing_period,
 )
 
 T, D, H = 1.2, 1.05, 0.15
@@ -88,13 +88,16 @@ def test_steady_window_skips_the_ramp_and_the_front():
     assert steady_window(5.0, wave, 3.5)[2] == 0
 
 
-def test_zero_crossing_period_with_splashes():
+def test_phase_drift_period_with_splashes():
     t = uneven_times(14.0, seed=3)
-    eta = H / 2 * np.cos(1.07 * W * t) + 0.01 * np.sin(40 * W * t)  # high-frequency splashing around each zero
-    period, n = zero_crossing_period(t, eta, window=(1.0, 14.0), hysteresis=0.02)
-    assert n >= 9 and period == pytest.approx(T / 1.07, rel=2e-3)
-    noisy, _ = zero_crossing_period(t, eta, window=(1.0, 14.0), hysteresis=0.0)
-    assert noisy < 0.5 * T  # without hysteresis the splashes count as waves
+    rng = np.random.default_rng(5)
+    for ratio in (1.0, 1.03, 0.97):  # the record's frequency against the nominal one
+        w1 = ratio * W
+        eta = (H / 2 * np.cos(w1 * t - 0.7) + 0.01 * np.cos(2 * w1 * t) + 0.01 * np.sin(40 * W * t)
+               + 0.005 * rng.standard_normal(len(t)))  # a second harmonic, splashing and noise
+        period, n = phase_drift_period(t, eta, T, window=(1.0, 14.0))
+        assert n == 10 and period == pytest.approx(T / ratio, rel=1e-3)
+    assert phase_drift_period(t, eta, T, window=(1.0, 3.0))[1] == 0  # under two periods: no figure
 
 
 def two_gauge_signals(kr, x1, x2, k, phase_i=0.4, phase_r=-1.3, t=None):

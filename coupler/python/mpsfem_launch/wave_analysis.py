@@ -225,34 +225,20 @@ def phase_error(fit: HarmonicFit, wave: PistonWave, x: float) -> float:
     return wrap(fit.phase - wave.k * x)
 
 
-def zero_crossing_period(t, eta, window: tuple[float, float] | None = None, hysteresis: float = 0.0) -> tuple[float, int]:
-    """Mean zero up-crossing period of eta - mean(eta) over the window, and the number of periods it averages.
+def phase_drift_period(t, eta, period: float, window: tuple[float, float]) -> tuple[float, int]:
+    """The record's period from the drift of its first-harmonic phase, and the number of periods it spans.
 
-    An up-crossing is counted when the signal, having been below -hysteresis, rises above +hysteresis; its
-    time is the linearly interpolated last zero crossing before that. A hysteresis of a fraction of the
-    amplitude keeps the splashes of a rough surface from counting as waves. NaN with fewer than 2 crossings.
-    """
-    t, eta = np.asarray(t, dtype=float), np.asarray(eta, dtype=float)
-    if window is not None:
-        inside = (t >= window[0]) & (t <= window[1])
-        t, eta = t[inside], eta[inside]
-    if len(t) < 3:
+    The window is cut into whole periods of the nominal `period`; fitting the harmonics at that period in each
+    gives a phase phi_j, and a record eta = A cos(w1 t - phi1) of another frequency w1 drifts as phi(t) =
+    (w - w1) t + phi1, so the slope of the unwrapped phases against the periods' mid-times gives w1. Every sample
+    counts, so one splash moves it far less than it moves a zero crossing. NaN with fewer than 2 periods."""
+    n = int(math.floor((window[1] - window[0]) / period + 1e-9))
+    if n < 2:
         return float("nan"), 0
-    e = eta - np.sum(sample_weights(t) * eta) / np.sum(sample_weights(t))
-    crossings = []
-    armed = False       # been below -hysteresis since the last counted crossing
-    last_zero = None    # time of the last upward zero crossing since arming
-    for i in range(1, len(t)):
-        if e[i] < -hysteresis:
-            armed = True
-        if e[i - 1] < 0 <= e[i]:
-            last_zero = t[i - 1] + (t[i] - t[i - 1]) * (-e[i - 1]) / (e[i] - e[i - 1])
-        if armed and e[i] > hysteresis and last_zero is not None:
-            crossings.append(last_zero)
-            armed, last_zero = False, None
-    if len(crossings) < 2:
-        return float("nan"), 0
-    return float((crossings[-1] - crossings[0]) / (len(crossings) - 1)), len(crossings) - 1
+    starts = window[0] + period * np.arange(n)
+    phases = np.unwrap([fit_harmonics(t, eta, period, (a, a + period)).phase for a in starts])
+    slope = np.polyfit(starts + 0.5 * period, phases, 1)[0]
+    return float(2 * math.pi / (2 * math.pi / period - slope)), n
 
 
 @dataclass

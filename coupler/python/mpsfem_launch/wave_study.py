@@ -15,7 +15,7 @@ Figures per run (conventions in wave_analysis.py): over the steady window at a g
 of periods ending at the run's last time, from the fully faded-in wave plus half a period, t_r + x/c_g + T/2),
 the first harmonic of eta = level - d fitted at the wavemaker's period gives the height 2|A1| (error against
 the wavemaker's target H, which Biesel's stroke is set to give) and the phase lag (minus k x: linear theory's
-eta = H/2 cos(k x - w t)); the zero up-crossing period (hysteresis a quarter of the target amplitude H/2); the
+eta = H/2 cos(k x - w t)); the period from the drift of the first harmonic's phase over the window's periods; the
 reflection coefficient from the two-gauge separation over the window of the farther gauge.
 """
 
@@ -36,11 +36,11 @@ from .run import INTERRUPTED, run_case, say
 from .scene import ROOT
 from .wave_analysis import (
     fit_harmonics,
+    phase_drift_period,
     phase_error,
     reflection_from_gauges,
     steady_window,
     wave_from_case,
-    zero_crossing_period,
 )
 
 DEFAULT_CASES = ("cases/wave_tank_dx0.015.toml", "cases/wave_tank_dx0.01.toml", "cases/wave_tank_dx0.0075.toml")
@@ -170,7 +170,7 @@ def analyse_run(case: dict, run: Path, gauge: str = DEFAULT_GAUGE, pair: tuple[s
         fit = fit_harmonics(t, eta, wave.period, (t0, t1))
         row.update(height_m=fit.height, height_error_pct=100 * (fit.height - wave.height) / wave.height,
                    phase_error_deg=math.degrees(phase_error(fit, wave, x)), second_harmonic_m=fit.second_amplitude)
-        row["period_s"], _ = zero_crossing_period(t, eta, (t0, t1), hysteresis=0.25 * wave.height / 2)
+        row["period_s"], _ = phase_drift_period(t, eta, wave.period, (t0, t1))
     xs = [_gauge_x(case, name) for name in pair]
     if all(v is not None for v in xs) and all(name in probes for name in pair):
         a, b = probes[pair[0]], probes[pair[1]]
@@ -218,8 +218,9 @@ def _table(rows: list[dict], gauge: str, pair: tuple[str, str]) -> str:
         "",
         f"Height and phase at {gauge}: first harmonic fitted over the steady window (the latest whole periods, from",
         "the fully faded-in wave plus half a period); error against the wavemaker's target height H (Biesel's stroke),",
-        "phase error = measured minus linear-theory phase lag k x (positive: the wave arrives late). Period: mean zero",
-        f"up-crossing period. Reflection: two-gauge separation (Goda & Suzuki 1976) from {pair[0]} and {pair[1]}.",
+        "phase error = measured minus linear-theory phase lag k x (positive: the wave arrives late). Period: from the",
+        "drift of the first harmonic's phase, fitted period by period over the window. Reflection: two-gauge",
+        f"separation (Goda & Suzuki 1976) from {pair[0]} and {pair[1]}.",
         "particles: fluid particles at t = 0. No filtering of the gauge records.",
         "",
         "| case | spacing [m] | dt | particles | steps | wall s per simulated s | height [m] | error vs H [%] "
