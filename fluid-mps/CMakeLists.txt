@@ -69,6 +69,8 @@ endfunction()
 fluid_test(operators fluid)
 # The neighbour list against a brute-force search (default suite).
 fluid_test(neighbours fluid)
+# The surge-front gauge and its case-file entry (default suite).
+fluid_test(probes fluid)
 # Intervals taken in pieces where a step breaks the Courant limit (default suite).
 fluid_test(advance fluid)
 # The offset-free gradient and what stabilises it: pair stabilisation, particle shifting (default suite).

@@ -29,18 +29,25 @@ double level_at(double x, const Particles& particles, double spacing) {
   return std::isfinite(top) ? top + 0.5 * spacing : 0.0;
 }
 
+double front_along(double floor, const Particles& particles, double spacing) {
+  double front = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const double height = particles.position[i].y() - floor;
+    if (particles.kind[i] == Kind::Fluid && height >= 0.0 && height < spacing)
+      front = std::max(front, particles.position[i].x());
+  }
+  return std::isfinite(front) ? front + 0.5 * spacing : 0.0;
+}
+
 }  // namespace
 
 double measure(const Probe& probe, const Particles& particles, double spacing, double re) {
-  return probe.type == Probe::Type::Pressure ? pressure_at(probe.at, particles, re)
-                                             : level_at(probe.at.x(), particles, spacing);
-}
-
-double water_front(const Particles& particles, double spacing) {
-  double front = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < particles.size(); ++i)
-    if (particles.kind[i] == Kind::Fluid) front = std::max(front, particles.position[i].x());
-  return front + 0.5 * spacing;
+  switch (probe.type) {
+    case Probe::Type::Pressure: return pressure_at(probe.at, particles, re);
+    case Probe::Type::Level: return level_at(probe.at.x(), particles, spacing);
+    case Probe::Type::Front: return front_along(probe.at.y(), particles, spacing);
+  }
+  return 0.0;
 }
 
 }  // namespace mpsfem::fluid

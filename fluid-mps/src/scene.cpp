@@ -147,13 +147,16 @@ void read_sponge(Section section, Scene& scene) {
 void read_probe(Section probe, Scene& scene) {
   Probe p;
   p.name = probe.text("name");
-  const std::string type = probe.text("type", {"pressure", "level"});
+  const std::string type = probe.text("type", {"pressure", "level", "front"});
   if (type == "pressure") {
     p.type = Probe::Type::Pressure;
     p.at = point(probe, "at");
-  } else {
+  } else if (type == "level") {
     p.type = Probe::Type::Level;
     p.at = {probe.number("x"), 0.0};
+  } else {
+    p.type = Probe::Type::Front;
+    p.at = {0.0, probe.number_or("floor", 0.0)};
   }
   scene.probes.push_back(p);
   probe.finish();

@@ -5,8 +5,9 @@
 //   ../shared/data/dambreak/ocellaris_mm_table6_column_height.txt tau = t sqrt(g/a) vs H = h / (2a)
 // The simulation is interpolated linearly in time at the data's T and tau.
 // Surge front: right edge (centre + l0/2) of the rightmost fluid particle whose centre lies within
-// one spacing of the floor (y < l0). Column height: top edge of the highest fluid particle in the
-// first column of the lattice (centre within l0 of the left wall), as the level probe measures it.
+// one spacing of the floor (y < l0), as the front probe measures it. Column height: top edge of the
+// highest fluid particle in the first column of the lattice (centre within l0 of the left wall), as the
+// level probe measures it.
 // Also volume conservation: fluid particle count and mean number density of interior particles.
 #include "mpsfem/fluid/probes.hpp"
 #include "mpsfem/fluid/scene.hpp"
@@ -59,22 +60,21 @@ const DamBreakRun& run() {
     const Scene scene = read_scene(file);
     Simulation sim(scene.fluid, build_particles(scene));
     r.fluid_start = sim.particles().count(Kind::Fluid);
-    const Probe column{"column", Probe::Type::Level, {0.0, 0.0}};
+    const Probe column{"column", Probe::Type::Level, {0.0, 0.0}}, front{"front", Probe::Type::Front, {0.0, 0.0}};
     while (sim.time() < kEnd - 1e-12) {
       sim.step(sim.next_time_step());
       const Particles& p = sim.particles();
-      double front = 0.0, n_sum = 0.0;
+      double n_sum = 0.0;
       int n_count = 0;
       for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.kind[i] != Kind::Fluid) continue;
-        if (p.position[i].y() < kSpacing) front = std::max(front, p.position[i].x() + 0.5 * kSpacing);
         if (!p.free_surface[i] && p.number_density[i] > 0.97 * sim.lattice().n0_number_density) {
           n_sum += p.number_density[i];
           ++n_count;
         }
       }
       r.time.push_back(sim.time());
-      r.front.push_back(front);
+      r.front.push_back(measure(front, p, kSpacing, sim.radii().number_density));
       r.height.push_back(measure(column, p, kSpacing, sim.radii().number_density));
       if (n_count > 0)
         r.density_drift = std::max(r.density_drift, std::abs(n_sum / n_count / sim.lattice().n0_number_density - 1.0));
