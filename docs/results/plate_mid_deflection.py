@@ -9,6 +9,7 @@ against the reference and the passes per window, and writes the history (no filt
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import h5py
@@ -18,14 +19,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
+from mpsfem_launch.plot import middle_node  # noqa: E402
+
 
 def mid_span_history(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     with h5py.File(run / "interface.h5", "r") as f:
-        nodes = f["structure/nodes/position"][()]
+        middle = middle_node(f["structure/nodes/position"][()], f["structure/nodes/body"][()], 0)
         t = f["structure/result/tick"][()] * 1e-9
         v = f["structure/result/displacement"][:, :, 1]
         iterations = f["windows/iterations"][1:] if "windows/iterations" in f else np.ones(len(t) - 1)
-    middle = int(np.argmin(np.abs(nodes[:, 0] - 0.5 * (nodes[:, 0].min() + nodes[:, 0].max()))))
     return t, v[:, middle], iterations
 
 

@@ -10,11 +10,15 @@ RUN: a coupled run's output folder (interface.h5; readable while the run writes 
 from __future__ import annotations
 
 import argparse
+import sys
 import tomllib
 from pathlib import Path
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
+from mpsfem_launch.plot import middle_node  # noqa: E402
 
 
 def main() -> None:
@@ -29,9 +33,8 @@ def main() -> None:
         tolerance = args.tolerance or float(case["coupling"]["implicit"]["tolerance"])
         window_t = f["windows/tick"][()] * seconds
         passes, change = f["windows/iterations"][()], f["windows/change"][()]
-        nodes = f["structure/nodes/position"][()]
         result_t = f["structure/result/tick"][()] * seconds
-        middle = int(np.argmin(np.abs(nodes[:, 0] - 0.5 * (nodes[:, 0].min() + nodes[:, 0].max()))))
+        middle = middle_node(f["structure/nodes/position"][()], f["structure/nodes/body"][()], 0)
         deflection = f["structure/result/displacement"][:, middle, 1]
         speed = f["structure/result/velocity"][:, middle, 1]
     n = min(len(window_t), len(passes), len(change))
