@@ -95,8 +95,20 @@ void write_fixed(hid_t group, const std::string& name, hid_t file_type, hid_t me
                  const std::vector<std::uint64_t>& shape, const std::filesystem::path& path) {
   const auto d = dims(shape);
   const hid_t space = H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
-  const hid_t set = checked(H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  const hid_t create = H5Pcreate(H5P_DATASET_CREATE);
+  // Large arrays (particle snapshots) are stored byte-shuffled and deflated at the fastest level: half the size
+  // for a few milliseconds per snapshot, which matters where restart points are kept from one machine to the next.
+  constexpr std::uint64_t compress_from = 4096, rows_per_chunk = 65536;
+  if (product(shape) >= compress_from && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    std::vector<hsize_t> chunk = d;
+    chunk[0] = std::min<hsize_t>(chunk[0], rows_per_chunk);
+    H5Pset_chunk(create, static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_shuffle(create);
+    H5Pset_deflate(create, 1);
+  }
+  const hid_t set = checked(H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, create, H5P_DEFAULT),
                             "create dataset " + name, path);
+  H5Pclose(create);
   if (product(shape) > 0) check(H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name, path);
   H5Dclose(set);
   H5Sclose(space);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -60,6 +61,31 @@ TEST(H5Series, RowsAndFixedDatasetsReadBack) {
   const auto state = read_all(h, "state/value", dims);
   ASSERT_EQ(dims, (std::vector<hsize_t>{5, 3}));
   EXPECT_DOUBLE_EQ(state[4 * 3 + 2], 12.0);
+  H5Fclose(h);
+}
+
+// A particle snapshot's arrays come back bit for bit and take less room than their raw bytes (shuffle + deflate):
+// positions of a lattice with small displacements, as a snapshot holds them.
+TEST(H5Series, LargeFixedArraysAreStoredCompressedAndReadBackExactly) {
+  const auto file = scratch("large.h5");
+  const std::size_t n = 100000;
+  std::vector<double> position(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    position[2 * i] = 0.01 * static_cast<double>(i % 700) + 1e-5 * std::sin(0.37 * static_cast<double>(i));
+    position[2 * i + 1] = 0.01 * static_cast<double>(i / 700) + 1e-5 * std::cos(0.11 * static_cast<double>(i));
+  }
+  {
+    H5Series out(file);
+    out.fixed("position", position, {n, 2});
+  }
+  const hid_t h = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h, 0);
+  std::vector<hsize_t> dims;
+  EXPECT_EQ(read_all(h, "position", dims), position);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{n, 2}));
+  const hid_t set = H5Dopen2(h, "position", H5P_DEFAULT);
+  EXPECT_LT(H5Dget_storage_size(set), 0.8 * sizeof(double) * position.size());
+  H5Dclose(set);
   H5Fclose(h);
 }
 
