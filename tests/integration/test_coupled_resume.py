@@ -116,3 +116,61 @@ def test_a_run_may_go_on_with_a_finer_time_step(runs):
     difference, scale = np.max(np.abs(a - b)), np.max(np.abs(deflection))
     print(f"finer dt: largest difference {difference:.3e} m against {scale:.3e} m")
     assert difference < 0.03 * scale, f"largest difference {difference:.3e} m against {scale:.3e} m"
+
+
+@pytest.fixture(scope="module")
+def from_pack(runs):
+    """The stopped run as a run of END cut short at STOP, packed (`mpsfem pack`), and resumed from the pack."""
+    tmp = runs[1].parent
+    cut_short = tmp / "cut_short"
+    shutil.copytree(tmp / "stopped", cut_short)
+    write_case(cut_short / "case.toml", plate_case(END))
+    packed = subprocess.run([sys.executable, "-m", "mpsfem_launch", "pack", str(cut_short), str(tmp / "packed")],
+                            capture_output=True, text=True, timeout=120, env=dict(os.environ))
+    assert packed.returncode == 0, packed.stderr
+    return cut_short, tmp / "packed", resumed_from(tmp / "packed", tmp / "from_pack", plate_case(END), "from_pack")
+
+
+def _bytes(folder) -> int:
+    return sum(p.stat().st_size for p in folder.rglob("*.h5"))
+
+
+def test_a_pack_keeps_only_the_restart_point_and_takes_less_room(from_pack):
+    cut_short, packed, _ = from_pack
+    snapshots = list((packed / "snapshots").glob("*.h5"))
+    assert len(snapshots) == 1 and len(list((cut_short / "snapshots").glob("*.h5"))) > 1
+    with h5py.File(snapshots[0], "r") as f:
+        assert abs(float(f.attrs["time"]) - STOP) < 1e-12
+    assert not (packed / "logs").exists()
+    # Measured: the three records and the snapshot take 18% of the run folder's HDF5 bytes.
+    assert _bytes(packed) < 0.5 * _bytes(cut_short), (_bytes(packed), _bytes(cut_short))
+
+
+def test_a_run_resumed_from_its_pack_is_the_run_resumed_in_place(runs, from_pack):
+    _, resumed, _ = runs
+    with open_recording(resumed) as f, open_recording(from_pack[2]) as g:
+        np.testing.assert_array_equal(g["structure/result/tick"][()], f["structure/result/tick"][()])
+        np.testing.assert_array_equal(g["structure/result/displacement"][()], f["structure/result/displacement"][()])
+    with h5py.File(resumed / "fluid.h5", "r") as f, h5py.File(from_pack[2] / "fluid.h5", "r") as g:
+        outcome = slice(0, 7)  # time .. ppe_unknowns; the other columns are wall-clock times
+        np.testing.assert_array_equal(g["steps"][:, outcome], f["steps"][:, outcome])
+        for probe in f["probes"]:
+            np.testing.assert_array_equal(g["probes"][probe][()], f["probes"][probe][()])
+
+
+def test_a_running_run_is_not_packed(tmp_path):
+    run = tmp_path / "running"
+    run.mkdir()
+    (run / "case.toml").write_text("")
+    (run / "fluid.h5").write_bytes(b"")
+    live = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)", "--output", str(run)])
+    try:
+        (run / "pids.json").write_text(f'{{"fluid": {live.pid}}}\n')
+        packed = subprocess.run([sys.executable, "-m", "mpsfem_launch", "pack", str(run), str(tmp_path / "packed")],
+                                capture_output=True, text=True, timeout=60, env=dict(os.environ))
+    finally:
+        live.kill()
+        live.wait()
+    assert packed.returncode == 2
+    assert f"{run} is still running (process {live.pid})" in packed.stderr
+    assert not (tmp_path / "packed").exists()

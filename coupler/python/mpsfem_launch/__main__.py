@@ -1,4 +1,4 @@
-"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|study|bench|plot ...`."""
+"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|study|bench|plot|pack ...`."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from .bench import BENCHMARKS, run_benchmark
+from .pack import PackError, pack
 from .plot import plot_run
 from .replay import replay_structure
 from .run import run_case
@@ -50,7 +51,17 @@ def main(argv: list[str] | None = None) -> int:
     plot.add_argument("--out", type=Path, help="folder for the figures (default: RUN/plots)")
     plot.add_argument("--times", help="snapshot times to draw, comma-separated (default: around the largest impact on p6)")
     plot.add_argument("--impact-probe", default="p6", help="probe whose largest impact picks the snapshots")
+    packing = commands.add_parser("pack", help="a small copy of a run or study folder that its tables and its resumption "
+                                             "need (HDF5 deflated, only the restart snapshot), to keep in the repository")
+    packing.add_argument("source", type=Path, help="a run's output folder or a study folder")
+    packing.add_argument("dest", type=Path, help="where the copy goes (created)")
     args = parser.parse_args(argv)
+    if args.command == "pack":
+        try:
+            return pack(args.source, args.dest)
+        except PackError as e:
+            print(e, file=sys.stderr)
+            return 2
     if args.command == "run":
         return run_case(args.case, args.output.resolve() if args.output else None, args.resume, args.overrides)
     if args.command == "plot":

@@ -27,17 +27,17 @@ def _ticks(file: Path, dataset: str) -> set[int]:
         return set()
 
 
-def _snapshot_ticks(output: Path) -> set[int]:
-    """Times (ticks) of the snapshots that read back whole (a kill can cut the last one short)."""
-    ticks = set()
+def complete_snapshots(output: Path) -> dict[int, Path]:
+    """The snapshots that read back whole (a kill can cut the last one short), by time in ticks."""
+    snapshots = {}
     for path in (output / "snapshots").glob("step_*.h5"):
         try:
             with h5py.File(path, "r") as f:
                 if all(name in f for name in ("position", "velocity", "pressure", "kind", "id")):
-                    ticks.add(int(round(float(f.attrs["time"]) / SECONDS_PER_TICK)))
+                    snapshots[int(round(float(f.attrs["time"]) / SECONDS_PER_TICK))] = path
         except (OSError, KeyError, ValueError):
             continue
-    return ticks
+    return snapshots
 
 
 def common_restart_tick(case_file: Path, output: Path) -> int:
@@ -48,6 +48,6 @@ def common_restart_tick(case_file: Path, output: Path) -> int:
     dt_ticks = int(round(float(case["time"]["dt"]) / SECONDS_PER_TICK))
     window_ticks = dt_ticks * int(case.get("coupling", {}).get("substeps", 1))
     structure, coupler = _ticks(output / "structure.h5", "structure/tick"), _ticks(output / "interface.h5", "windows/tick")
-    common = _snapshot_ticks(output) & structure & coupler
+    common = set(complete_snapshots(output)) & structure & coupler
     at_window_ends = [t for t in common if t > 0 and t % window_ticks == 0]
     return int(np.max(at_window_ends)) if at_window_ends else 0

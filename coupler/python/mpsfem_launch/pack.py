@@ -1,0 +1,121 @@
+"""`./mpsfem pack SOURCE DEST`: a copy of a run, or of every run in a study folder, that holds only what its tables,
+its figures and its resumption need, with its HDF5 files deflated: small enough to keep in the repository, so that
+a run longer than a session goes on on the next machine (`./mpsfem pack DEST runs/NAME`, then the run's or the
+study's own command, with --resume for a run).
+
+Kept: every case.toml, done.json and timing.json; fluid.h5, structure.h5 and interface.h5 (shuffled and deflated,
+bit for bit the same values). Of the particle snapshots only a run's restart point, and only where the run has
+not reached its case's end: the latest complete snapshot (fluid only) or the one at the latest window end where
+the fluid, the structure and the coupler all saved their state (coupled; restart_point.py). Left out: logs, every
+other snapshot, the XDMF index (the fluid writes it again when it resumes), pids.json and fluid.h5.before-resume.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import tomllib
+from pathlib import Path
+
+import h5py
+
+from .restart_point import common_restart_tick, complete_snapshots
+
+RECORDS = ("fluid.h5", "structure.h5", "interface.h5")
+SMALL_FILES = ("case.toml", "done.json", "timing.json")
+
+
+class PackError(Exception):
+    pass
+
+
+def _live_pid(run: Path) -> int | None:
+    """A process of the run that is still alive (in pids.json, and with the run's folder on its command line)."""
+    try:
+        pids = json.loads((run / "pids.json").read_text())
+    except (OSError, ValueError):
+        return None
+    for pid in pids.values():
+        try:
+            command_line = Path(f"/proc/{int(pid)}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except (OSError, ValueError):
+            continue
+        if str(run.resolve()) in command_line:
+            return int(pid)
+    return None
+
+
+def _reached_end(run: Path) -> bool:
+    """Whether the run's fluid record reaches its case's [time] end (within half a step)."""
+    with open(run / "case.toml", "rb") as f:
+        time = tomllib.load(f)["time"]
+    try:
+        with h5py.File(run / "fluid.h5", "r", swmr=True) as f:
+            last = float(f["steps"][-1, 0]) if f["steps"].shape[0] else -1.0
+    except (OSError, KeyError):
+        return False
+    return last >= float(time["end"]) - 0.5 * float(time["dt"])
+
+
+def restart_snapshot(run: Path) -> Path | None:
+    """The snapshot a resumed run would start from: for a coupled run (interface.h5 present) the one at the latest
+    common window end, else the latest complete one; None when there is none."""
+    snapshots = complete_snapshots(run)
+    if not snapshots:
+        return None
+    if (run / "interface.h5").exists():
+        return snapshots.get(common_restart_tick(run / "case.toml", run))
+    return snapshots[max(snapshots)]
+
+
+def _deflate(source: Path, dest: Path) -> None:
+    # h5clear: a writer that was killed leaves the SWMR flag set, and h5repack would refuse the file.
+    subprocess.run(["h5clear", "-s", str(source)], capture_output=True)
+    done = subprocess.run(["h5repack", "-f", "SHUF", "-f", "GZIP=4", str(source), str(dest)], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise PackError(f"pack: h5repack {source}: {done.stderr.strip() or done.stdout.strip()}")
+
+
+def _pack_folder(source: Path, dest: Path) -> list[str]:
+    """Copies one folder's small files and records; returns what it did, one line each."""
+    dest.mkdir(parents=True, exist_ok=True)
+    lines = []
+    for name in SMALL_FILES:
+        if (source / name).exists():
+            shutil.copyfile(source / name, dest / name)
+    for name in RECORDS:
+        if (source / name).exists():
+            _deflate(source / name, dest / name)
+            lines.append(f"{dest / name}: {(source / name).stat().st_size / 1e6:.1f} -> {(dest / name).stat().st_size / 1e6:.1f} MB")
+    if (source / "fluid.h5").exists() and (source / "case.toml").exists() and not _reached_end(source):
+        snapshot = restart_snapshot(source)
+        if snapshot is None:
+            lines.append(f"{source}: not at its end and no restart point: only its records are kept")
+        else:
+            (dest / "snapshots").mkdir(exist_ok=True)
+            _deflate(snapshot, dest / "snapshots" / snapshot.name)
+            with h5py.File(snapshot, "r") as f:
+                t = float(f.attrs["time"])
+            lines.append(f"{dest / 'snapshots' / snapshot.name}: restart point at t = {t:.6g} s")
+    return lines
+
+
+def pack(source: Path, dest: Path) -> int:
+    if not source.is_dir():
+        raise PackError(f"pack: {source}: no such folder")
+    if source.resolve() == dest.resolve():
+        raise PackError("pack: SOURCE and DEST are the same folder")
+    if shutil.which("h5repack") is None:
+        raise PackError("pack: h5repack not found (Debian package hdf5-tools)")
+    folders = sorted({p.parent for name in (*SMALL_FILES, *RECORDS) for p in source.rglob(name)})
+    for folder in folders:
+        pid = _live_pid(folder)
+        if pid is not None:
+            raise PackError(f"pack: {folder} is still running (process {pid}): stop it first (it resumes where it stopped)")
+    for folder in folders:
+        for line in _pack_folder(folder, dest / folder.relative_to(source)):
+            print(line)
+    print(f"pack: {len(folders)} folders from {source} in {dest}")
+    return 0
+
