@@ -123,37 +123,11 @@ struct Snapshot {
 
 Snapshot pressure_system(int target, int warmup) {
   FluidSettings settings;
-  Particles start = still_tank(target, settings);
-  Simulation sim(settings, std::move(start));
+  Simulation sim(settings, still_tank(target, settings));
   for (int k = 0; k < warmup; ++k) sim.step(settings.time.dt);
-  // Assemble the next step's system exactly as Simulation::step does (no collisions in still water matter).
-  Particles particles = sim.particles();
-  const Radii& radii = sim.radii();
-  const LatticeConstants& lattice = sim.lattice();
-  CellList cells;
-  NeighbourList neighbours;
-  cells.build(particles.position, search_cell_size(radii.largest()));
-  neighbours.build(particles.position, cells, radii.largest_short(), radii.largest());
-  compute_number_density(particles, neighbours, radii.number_density);
-  detect_free_surface(particles, neighbours,
-                      {radii.number_density, lattice.n0_number_density, lattice.surface_asymmetry,
-                       settings.free_surface});
-  std::vector<Vec2> velocity_star;
-  const double dt = settings.time.dt;
-  intermediate_velocity(particles, neighbours,
-                        {radii.laplacian, lattice.n0_laplacian, lattice.lambda, settings.kinematic_viscosity,
-                         settings.gravity},
-                        dt, velocity_star);
-  Snapshot s;
-  assemble_pressure_poisson(particles, neighbours, velocity_star, particles.number_density,
-                            {radii.laplacian, lattice.n0_laplacian, lattice.lambda, radii.divergence,
-                             lattice.n0_divergence, lattice.n0_number_density, settings.density, settings.gamma,
-                             settings.compressibility},
-                            dt, s.system);
-  const auto& unknowns = s.system.particle_of_unknown;
-  s.previous.resize(static_cast<Eigen::Index>(unknowns.size()));
-  for (std::size_t k = 0; k < unknowns.size(); ++k) s.previous[static_cast<Eigen::Index>(k)] = particles.pressure[unknowns[k]];
-  return s;
+  StepReport ignored;
+  sim.assemble_pressure_system(settings.time.dt, ignored);  // the next step's system, as step() builds it
+  return {sim.pressure_system(), sim.pressure_warm_start()};
 }
 
 std::vector<int> parse_list(const std::string& text) {

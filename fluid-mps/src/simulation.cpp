@@ -49,9 +49,7 @@ void Simulation::find_neighbours() {
   neighbours_.build(positions, cells_, radii_.largest_short(), radii_.largest());
 }
 
-StepReport Simulation::step(double dt) {
-  StepReport report;
-  report.dt = dt;
+void Simulation::assemble_pressure_system(double dt, StepReport& report) {
   Stopwatch watch;
   find_neighbours();
   report.ms_neighbours = watch.lap_ms();
@@ -87,7 +85,14 @@ StepReport Simulation::step(double dt) {
   pressure_unknowns_.resize(report.unknowns);
   for (int k = 0; k < report.unknowns; ++k) pressure_unknowns_[k] = particles_.pressure[unknowns[k]];  // warm start
   report.ms_assembly = watch.lap_ms();
+}
 
+StepReport Simulation::step(double dt) {
+  StepReport report;
+  report.dt = dt;
+  assemble_pressure_system(dt, report);
+  Stopwatch watch;
+  const auto& unknowns = poisson_.particle_of_unknown;
   // Ids let a solver that keeps its preconditioner between steps follow the unknowns through reordering.
   unknown_ids_.resize(report.unknowns);
   for (int k = 0; k < report.unknowns; ++k) unknown_ids_[k] = particles_.id[unknowns[k]];

@@ -79,6 +79,12 @@ class Simulation {
   // Advances by dt (choose it with next_time_step()). Wall and dummy particles of bodies
   // move with the velocity they hold. Throws SimulationError with a diagnosis.
   StepReport step(double dt);
+  // The first part of step(dt): neighbours (and the reordering now and then), the free surface, V*, and the
+  // pressure Poisson system with its warm start, in pressure_system() and pressure_warm_start(); times and the
+  // unknown count go into report. step() calls it; the solver benchmark calls it alone, on a copy it then drops.
+  void assemble_pressure_system(double dt, StepReport& report);
+  const PoissonSystem& pressure_system() const { return poisson_; }
+  const Eigen::VectorXd& pressure_warm_start() const { return pressure_unknowns_; }
   // Advances by `interval`, counted as one step: one MPS step, or, where a step breaks the Courant limit and
   // the settings are adaptive, that step taken again from its start as two of half the size (and so on, down to
   // [time] min_dt), until the interval is covered. Body particles keep the velocity they hold throughout, so a
