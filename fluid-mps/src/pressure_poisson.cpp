@@ -47,7 +47,10 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
   const double divergence_scale = kDimensions / model.n0_divergence;
   const double diagonal_shift = model.compressibility * model.density / (dt * dt);
   const double velocity_source = (1.0 - model.gamma) * model.density / dt;
-  const double density_source = model.gamma * model.density / (dt * dt);
+  const double nominal = model.nominal_dt > 0.0 ? model.nominal_dt : dt;
+  const double density_source = model.gamma * model.density / (nominal * nominal);
+  // div(V* + carried V^n) / dt = div V^n / nominal + div a (PoissonModel::nominal_dt); zero at the nominal step.
+  const double carried = dt / nominal - 1.0;
 
 #pragma omp parallel for schedule(static)
   for (int row = 0; row < unknowns; ++row) {
@@ -78,9 +81,10 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
     double divergence = 0.0;
     const Vec2& ri = particles.position[i];
     neighbours.for_each(i, model.re_divergence, [&](int j, double r) {
-      if (r > 0.0)
-        divergence += (velocity_star[j] - velocity_star[i]).dot(particles.position[j] - ri) / (r * r) *
-                      kernel_weight(r, model.re_divergence);
+      if (r <= 0.0) return;
+      Vec2 dv = velocity_star[j] - velocity_star[i];
+      if (carried != 0.0) dv += carried * (particles.velocity[j] - particles.velocity[i]);
+      divergence += dv.dot(particles.position[j] - ri) / (r * r) * kernel_weight(r, model.re_divergence);
     });
     divergence *= divergence_scale;
     double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;

@@ -78,7 +78,8 @@ void Simulation::assemble_pressure_system(double dt, StepReport& report) {
   assemble_pressure_poisson(particles_, neighbours_, velocity_star_, source_density_,
                             {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, radii_.divergence,
                              lattice_.n0_divergence, lattice_.n0_number_density, settings_.density, settings_.gamma,
-                             settings_.compressibility, settings_.density_source_region, radii_.number_density},
+                             settings_.compressibility, settings_.density_source_region, radii_.number_density,
+                             settings_.time.dt},
                             dt, poisson_);
   const auto& unknowns = poisson_.particle_of_unknown;
   report.unknowns = static_cast<int>(unknowns.size());

@@ -151,5 +151,44 @@ TEST(Hydrostatic, VolumeConservedWithin1Percent) {
   EXPECT_LT(s.density_drift, 0.01);
 }
 
+// The mean pressure of the fluid in the bottom quarter of the tank.
+double bottom_pressure(const Particles& p) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::Fluid && p.position[i].y() < 0.25 * kDepth) {
+      sum += p.pressure[i];
+      ++count;
+    }
+  return sum / count;
+}
+
+// A step shorter than the one before (a Courant-limited cut, the sliver before an end time) gives the pressure of
+// a full step: the source's error terms are measured against the nominal step (PoissonModel::nominal_dt). Before,
+// with them divided by the step's own dt, a half step after 0.5 s of settled water gave -8.8 kPa for +1.7 kPa here
+// (a quarter step -61 kPa; at l0 = 0.015 m in the 7.5 m tank -19 kPa for +8.9 kPa, a quarter step -160 kPa).
+TEST(Hydrostatic, AShorterStepGivesThePressureOfAFullOne) {
+  auto file = cases::CaseFile::parse(kCase, "hydrostatic.toml");
+  const Scene scene = read_scene(file);
+  Simulation sim(scene.fluid, build_particles(scene));
+  const double dt = scene.fluid.time.dt;
+  while (sim.time() < 0.5) sim.step(dt);
+  const Simulation::State settled_state = sim.save();
+  sim.step(dt);
+  const double full = bottom_pressure(sim.particles());
+  const double scale = kRho * kGravity * kDepth;
+  for (double fraction : {0.5, 0.25}) {
+    sim.restore(settled_state);
+    sim.step(fraction * dt);
+    const double cut = bottom_pressure(sim.particles());
+    std::printf("hydrostatic: bottom-quarter pressure after a step of %.2f dt %.1f Pa, after a full step %.1f Pa\n",
+                fraction, cut, full);
+    EXPECT_LT(std::abs(cut - full), 0.01 * scale) << "a step of " << fraction << " dt";
+    for (int k = 0; k < 20; ++k) sim.step(fraction * dt);  // and it stays there at the shorter step
+    const double sustained = bottom_pressure(sim.particles());
+    EXPECT_LT(std::abs(sustained - full), 0.03 * scale) << "20 more steps of " << fraction << " dt: " << sustained;
+  }
+}
+
 }  // namespace
 }  // namespace mpsfem::fluid

@@ -31,6 +31,14 @@ struct PoissonModel {
   double compressibility;  // kappa, 1/Pa
   DensitySourceRegion density_region = DensitySourceRegion::All;
   double re_number_density = 0.0;  // for DensitySourceRegion::Interior
+  // The step the source's error terms are measured against ([time] dt; 0: this step's dt). The velocity divergence
+  // that earlier steps left (div V^n) and the number-density deviation are errors of the state, not of this step:
+  // divided by a step cut shorter than the one before, they asked the pressure to remove them in that shorter
+  // time, and a step half as long as the last gave -19 kPa for +8.9 kPa deep in still water (a quarter: -160 kPa;
+  // CASE.md, "The pressure after a change of step"). With the nominal step the source is
+  //   (1 - gamma) rho (div V^n / nominal + div a) - gamma rho/nominal^2 (n_i - n0)/n0,   a = (V* - V^n)/dt,
+  // the same as eq. 8 when dt is the nominal step, and this step's accelerations are projected in full.
+  double nominal_dt = 0.0;
 };
 
 struct PoissonSystem {
