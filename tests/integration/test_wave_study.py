@@ -13,6 +13,7 @@ import os
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import h5py
@@ -52,6 +53,18 @@ def study(case: Path, output: Path, dt: str, end: float | None = None, timeout: 
 def table_rows(output: Path) -> list[dict]:
     with open(output / "wave_study.csv") as f:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def test_snapshots_keep_the_case_interval_in_time_at_another_step(tmp_path):
+    fake = {"solver": "external", "command": [sys.executable, str(HERE / "fake_wave_fluid.py")]}
+    case = tank_case(tmp_path, fake, end=30.0)  # a snapshot every 500 steps of 2e-3 s: 1 s
+    done = study(case, tmp_path / "study", "0.004,adaptive:0.0005", end=1.0)  # too short for a row: exit 1
+    assert "table and plot in" in done.stderr, done.stderr
+    every = {}
+    for folder in ("tiny_tank-dt0.004", "tiny_tank-adaptive0.0005"):
+        with open(tmp_path / "study" / folder / "case.toml", "rb") as f:
+            every[folder] = tomllib.load(f)["fluid"]["output_every"]
+    assert every == {"tiny_tank-dt0.004": 250, "tiny_tank-adaptive0.0005": 2000}
 
 
 def test_wave_study_reports_a_known_wave_and_resumes(tmp_path):

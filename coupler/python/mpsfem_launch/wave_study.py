@@ -119,6 +119,11 @@ def _run_one(case: dict, setting: str, end: float, folder: Path) -> dict:
         variant["fluid"]["adaptive_time_step"] = adaptive
         variant["time"]["dt"] = dt
         variant["time"]["end"] = end
+        # Snapshots, a study's restart points from one session to the next, keep the case's interval in simulated
+        # time: the wave cases' 2500 steps (0.5 s at 2e-4 s) would be 2.5 s at 1e-3 s, 40 min of work at 0.0075 m.
+        every = int(case["fluid"].get("output_every", 0))
+        if every > 0:
+            variant["fluid"]["output_every"] = max(1, round(every * case_dt / dt))
         case_file = folder / "case.toml"
         case_file.write_bytes(tomli_w.dumps(variant).encode())
         resume_from = _last_snapshot_time(run)
