@@ -142,6 +142,8 @@ def test_a_pack_keeps_only_the_restart_point_and_takes_less_room(from_pack):
     with h5py.File(snapshots[0], "r") as f:
         assert abs(float(f.attrs["time"]) - STOP) < 1e-12
     assert not (packed / "logs").exists()
+    with h5py.File(packed / "fluid.h5", "r") as f:  # no path of the machine it ran on (its case was outside it)
+        assert f.attrs["case"] in ("stopped.toml", b"stopped.toml"), f.attrs["case"]
     # Measured: the three records and the snapshot take 18% of the run folder's HDF5 bytes.
     assert _bytes(packed) < 0.5 * _bytes(cut_short), (_bytes(packed), _bytes(cut_short))
 

@@ -13,6 +13,7 @@ other snapshot, the XDMF index (the fluid writes it again when it resumes), pids
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import tomllib
@@ -69,15 +70,27 @@ def restart_snapshot(run: Path) -> Path | None:
     return snapshots[max(snapshots)]
 
 
-def _deflate(source: Path, dest: Path) -> None:
+def _deflate(source: Path, dest: Path, root: Path) -> None:
     # h5clear: a writer that was killed leaves the SWMR flag set, and h5repack would refuse the file.
     subprocess.run(["h5clear", "-s", str(source)], capture_output=True)
     done = subprocess.run(["h5repack", "-f", "SHUF", "-f", "GZIP=4", str(source), str(dest)], capture_output=True, text=True)
     if done.returncode != 0:
         raise PackError(f"pack: h5repack {source}: {done.stderr.strip() or done.stdout.strip()}")
+    _relative_paths(dest, source.parent.resolve(), root)
 
 
-def _pack_folder(source: Path, dest: Path) -> list[str]:
+def _relative_paths(file: Path, folder: Path, root: Path) -> None:
+    """No path of the machine a run ran on stays in its kept copy (fluid.h5 names its case file by its absolute
+    path): a path within the packed folder (root) becomes relative to the file's folder, any other its file name."""
+    with h5py.File(file, "r+") as f:
+        for key, value in f.attrs.items():
+            text = value.decode(errors="replace") if isinstance(value, bytes) else value
+            if isinstance(text, str) and text.startswith("/"):
+                path = Path(text)
+                f.attrs[key] = os.path.relpath(path, folder) if path.is_relative_to(root) else path.name
+
+
+def _pack_folder(source: Path, dest: Path, root: Path) -> list[str]:
     """Copies one folder's small files and records; returns what it did, one line each."""
     dest.mkdir(parents=True, exist_ok=True)
     lines = []
@@ -86,7 +99,7 @@ def _pack_folder(source: Path, dest: Path) -> list[str]:
             shutil.copyfile(source / name, dest / name)
     for name in RECORDS:
         if (source / name).exists():
-            _deflate(source / name, dest / name)
+            _deflate(source / name, dest / name, root)
             lines.append(f"{dest / name}: {(source / name).stat().st_size / 1e6:.1f} -> {(dest / name).stat().st_size / 1e6:.1f} MB")
     if (source / "fluid.h5").exists() and (source / "case.toml").exists() and not _reached_end(source):
         snapshot = restart_snapshot(source)
@@ -94,7 +107,7 @@ def _pack_folder(source: Path, dest: Path) -> list[str]:
             lines.append(f"{source}: not at its end and no restart point: only its records are kept")
         else:
             (dest / "snapshots").mkdir(exist_ok=True)
-            _deflate(snapshot, dest / "snapshots" / snapshot.name)
+            _deflate(snapshot, dest / "snapshots" / snapshot.name, root)
             with h5py.File(snapshot, "r") as f:
                 t = float(f.attrs["time"])
             lines.append(f"{dest / 'snapshots' / snapshot.name}: restart point at t = {t:.6g} s")
@@ -114,7 +127,7 @@ def pack(source: Path, dest: Path) -> int:
         if pid is not None:
             raise PackError(f"pack: {folder} is still running (process {pid}): stop it first (it resumes where it stopped)")
     for folder in folders:
-        for line in _pack_folder(folder, dest / folder.relative_to(source)):
+        for line in _pack_folder(folder, dest / folder.relative_to(source), source.resolve()):
             print(line)
     print(f"pack: {len(folders)} folders from {source} in {dest}")
     return 0
