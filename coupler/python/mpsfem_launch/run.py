@@ -67,6 +67,16 @@ def _start(scene: Scene, progress: Progress, resume: bool = False, start_tick: i
     return [coupler, fluid, structure], float(settings["silence_timeout"])
 
 
+def _cause(processes: list[Process], first: Process) -> Process:
+    """The process whose failure stopped the run. A participant that the coupler aborted may exit before the
+    coupler does; its log then names the coupler as the cause."""
+    coupler = next((p for p in processes if p.role == "coupler"), None)
+    aborted = any("aborted by the coupler" in line for line in first.tail)
+    if coupler is not None and first is not coupler and aborted and coupler.popen.returncode not in (None, 0):
+        return coupler
+    return first
+
+
 def _report_failure(processes: list[Process], first: Process, scene: Scene) -> None:
     say(f"run failed: {first.role} stopped first ({first.describe_exit()})")
     for p in processes:
@@ -146,7 +156,7 @@ def run_case(case: Path | None, output: Path | None = None, resume: bool = False
     failed = [p for p in processes if p.popen.returncode != 0]
     if failed:
         _clear_h5_flags(scene.output)
-        _report_failure(processes, first_failure or failed[0], scene)
+        _report_failure(processes, _cause(processes, first_failure or failed[0]), scene)
         return 1
     say(f"done in {time.monotonic() - progress.started:.1f} s; outputs in {scene.output}")
     return 0
