@@ -9,6 +9,7 @@ well under a second, so the study and plot machinery can be tested on known answ
   + (x - x_first) / 2 m/s, whose peak is fake_impact_peak (Pa) * (1 + probe index / 10) * (1.2 on odd n, 0.8
   on even n), on a flat 100 Pa; the periods before fake_impact_start carry nothing.
 - steps: rows at the case's dt (adaptive: dt alternating between dt and dt/2), fluid_particles = 1234.
+- SIGTERM closes the files and exits 130.
 - `--resume` is taken and noted (attribute `resumed`); the record is made anew from the formulas.
 - Snapshots at every 0.5 s: a block of fluid particles under the still level and a wall row, with pressure.
 """
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 import tomllib
 from pathlib import Path
@@ -33,6 +35,8 @@ def main() -> int:
     parser.add_argument("--output", type=Path, required=True)
     parser.add_argument("--resume", action="store_true", help="as mpsfem-fluid takes it; the record is made anew")
     args = parser.parse_args()
+    # Stopped from outside, it leaves closed, readable files, as mpsfem-fluid does.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(130))
     case = tomllib.loads(args.case.read_text())
     fluid = case["fluid"]
     end, dt = float(case["time"]["end"]), float(case["time"]["dt"])

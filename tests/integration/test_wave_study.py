@@ -130,6 +130,24 @@ def test_wave_study_reports_a_known_wave_and_resumes(tmp_path):
     assert "running tiny_tank" not in failed.stderr
 
 
+def test_an_interrupted_study_stops_and_leaves_the_next_runs_for_later(tmp_path):
+    case = tank_case(tmp_path, {"solver": "external", "command": [sys.executable, str(HERE / "fake_wave_fluid.py")]}, 5.0)
+    cmd = [sys.executable, "-m", "mpsfem_launch", "study", "waves", "--cases", str(case), "--dt", "fixed,adaptive",
+           "--end", "2000", "--gauge", "gauge_1.0", "--pair", "gauge_1.0,gauge_1.3", "--output", str(tmp_path / "study")]
+    launcher = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    first = tmp_path / "study" / "tiny_tank-dt0.002" / "run" / "fluid.h5"
+    deadline = time.monotonic() + 60
+    while not first.exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(0.5)
+    launcher.terminate()
+    _, stderr = launcher.communicate(timeout=60)
+    assert launcher.returncode == 130, stderr
+    assert "study: interrupted" in stderr
+    assert not (tmp_path / "study" / "tiny_tank-adaptive").exists(), "the next run started after the interruption"
+    assert json.loads((tmp_path / "study" / "tiny_tank-dt0.002" / "done.json").read_text())["exit"] == 130
+
+
 def test_wave_study_rejects_a_bad_dt_setting(tmp_path):
     case = tank_case(tmp_path, {"solver": "external", "command": [sys.executable, str(HERE / "fake_wave_fluid.py")]}, 5.0)
     with pytest.raises(ValueError, match="--dt"):

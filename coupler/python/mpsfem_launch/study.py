@@ -17,7 +17,7 @@ from pathlib import Path
 import tomli_w
 
 from .coupling_metrics import Recording, difference_against, fluid_work, largest_motion_node, structure_work
-from .run import DEMO, run_case, say
+from .run import DEMO, INTERRUPTED, run_case, say
 from .scene import ROOT
 
 DEFAULT_K = (1, 2, 5, 10, 20, 50)
@@ -38,7 +38,8 @@ def _run_one(case: dict, k: int, folder: Path, end: float | None) -> dict:
     started = time.monotonic()
     code = run_case(case_file, folder / "run")
     summary = {"k": k, "exit": code, "wall_s": time.monotonic() - started}
-    done.write_text(json.dumps(summary) + "\n")
+    if code != INTERRUPTED:  # a run stopped from outside runs again (from t = 0: its wall time stays whole)
+        done.write_text(json.dumps(summary) + "\n")
     return summary
 
 
@@ -128,6 +129,9 @@ def coupling_study(case_file: Path | None, ks: list[int], output: Path | None, e
     for k in ks:
         say(f"study: k = {k}")
         summaries.append(_run_one(case, k, output / f"k{k}", end))
+        if summaries[-1]["exit"] == INTERRUPTED:
+            say("study: interrupted; the same command runs the remaining k")
+            return INTERRUPTED
     reference = node = None
     reference_file = output / f"k{ks[0]}" / "run" / "interface.h5"
     if reference_file.exists():

@@ -289,6 +289,7 @@ def wave_study(cases: list[Path] | None, dt_settings: list[str], end: float | No
     output = output or ROOT / "runs" / "study-waves"
     output.mkdir(parents=True, exist_ok=True)
     requested: dict[Path, float] = {}
+    interrupted = False
     for case_file in cases:
         with open(case_file, "rb") as f:
             case = tomllib.load(f)
@@ -297,8 +298,13 @@ def wave_study(cases: list[Path] | None, dt_settings: list[str], end: float | No
             label = parse_dt(setting, float(case["time"]["dt"]))[0]
             folder = output / f"{case_file.stem}-{label}"
             say(f"study: {case_file.name}, {label}, to t = {case_end:g} s")
-            _run_one(case, setting, case_end, folder)
             requested[folder] = case_end
+            # Stopped from outside (Ctrl-C, SIGTERM, a session's end): the rest waits for the next invocation.
+            interrupted = _run_one(case, setting, case_end, folder)["exit"] == INTERRUPTED
+            if interrupted:
+                break
+        if interrupted:
+            break
     # The table covers every run in the study folder, so a study can grow over several invocations (one spacing
     # or time step at a time) and still come out as one table; this invocation's runs are cut at its end.
     folders = sorted(done.parent for done in output.glob("*/done.json"))
@@ -311,4 +317,7 @@ def wave_study(cases: list[Path] | None, dt_settings: list[str], end: float | No
     _plot(rows, output / "wave_study.png")
     print(table)
     say(f"study: table and plot in {output}")
+    if interrupted:
+        say("study: interrupted; the same command goes on from the runs' last snapshots")
+        return INTERRUPTED
     return 0 if finished else 1
