@@ -78,7 +78,7 @@ def read_fluid(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
 def _covered_end(run: Path) -> float:
     try:
         steps, _ = read_fluid(run / "fluid.h5")
-    except (OSError, KeyError):
+    except (OSError, KeyError, RuntimeError):  # RuntimeError: h5py on a file whose writer was killed mid-write
         return -math.inf
     return float(steps[-1, 0]) if len(steps) else -math.inf
 
