@@ -128,7 +128,7 @@ class FreshAmgSolver final : public PressureSolver {
     HYPRE_ParVector solution = make_vector(n, x.data(), o.solution);
 
     check(HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &o.pcg), "PCGCreate");
-    HYPRE_PCGSetTol(o.pcg, warm_start_target(a, b, x, tolerance_));  // |r| / |b| below it
+    HYPRE_PCGSetTol(o.pcg, tolerance_);  // |r| / |b| < tol, as Eigen's CG
     HYPRE_PCGSetAbsoluteTol(o.pcg, 0.0);
     HYPRE_PCGSetTwoNorm(o.pcg, 1);
     HYPRE_PCGSetMaxIter(o.pcg, max_iterations_);
@@ -355,15 +355,14 @@ class AmgCgSolver final : public PressureSolver {
                                 ? std::min(max_iterations_, fresh_iterations_ + fresh_iterations_ / 2 + 3)
                                 : max_iterations_;
     int fresh_iterations = 0;  // those with a hierarchy built for this system
-    const double bound = std::pow(warm_start_target(a, b, x, tolerance_), 2) * b.squaredNorm();
-    const bool converged = conjugate_gradients(a, b, x, bound, reuse_limit, report.iterations);
+    const bool converged = conjugate_gradients(a, b, x, reuse_limit, report.iterations);
     if (!reuse) fresh_iterations = report.iterations;
     if (!converged && reuse && report.iterations < max_iterations_) {
       const auto rebuild_begin = std::chrono::steady_clock::now();
       rebuild(a, have_ids);
       report.ms_setup += ms_since(rebuild_begin);
       report.fresh_setup = true;
-      conjugate_gradients(a, b, x, bound, max_iterations_ - report.iterations, fresh_iterations);
+      conjugate_gradients(a, b, x, max_iterations_ - report.iterations, fresh_iterations);
       report.iterations += fresh_iterations;
     }
     const double ms_iterations = ms_since(iterations_begin);
@@ -514,9 +513,9 @@ class AmgCgSolver final : public PressureSolver {
   // true one). Returns whether it converged; iterations counts the preconditioned steps. The vector updates run on
   // all OpenMP threads, as the SpMV does (Eigen's own are serial: about 1 ms of each 6.6 ms iteration at 77k
   // unknowns on 2 threads).
-  // CG until |b - A x|^2 <= bound or `limit` iterations.
-  bool conjugate_gradients(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, double bound,
-                           int limit, int& iterations) {
+  bool conjugate_gradients(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, int limit,
+                           int& iterations) {
+    const double bound = tolerance_ * tolerance_ * b.squaredNorm();
     const int n = static_cast<int>(a.rows());
     r_.resize(n);
     z_.resize(n);

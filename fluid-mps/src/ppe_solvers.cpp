@@ -3,7 +3,6 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
-#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -12,10 +11,6 @@ namespace mpsfem::fluid {
 double relative_residual(const SparseMatrix& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
   const double norm_b = b.norm();
   return norm_b > 0.0 ? (b - a * x).norm() / norm_b : (a * x).norm();
-}
-
-double warm_start_target(const SparseMatrix& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x, double tolerance) {
-  return std::max(tolerance * relative_residual(a, b, x), kWarmStartFloor);
 }
 
 namespace {
@@ -28,8 +23,8 @@ double ms_since(std::chrono::steady_clock::time_point begin) {
 template <class Preconditioner>
 class ConjugateGradientSolver final : public PressureSolver {
  public:
-  ConjugateGradientSolver(const char* name, double tolerance, int max_iterations)
-      : name_(name), tolerance_(tolerance) {
+  ConjugateGradientSolver(const char* name, double tolerance, int max_iterations) : name_(name) {
+    cg_.setTolerance(tolerance);
     cg_.setMaxIterations(max_iterations);
   }
   const char* name() const override { return name_; }
@@ -41,14 +36,12 @@ class ConjugateGradientSolver final : public PressureSolver {
     const auto begin = std::chrono::steady_clock::now();
     cg_.compute(a);
     const double ms_setup = ms_since(begin);
-    cg_.setTolerance(warm_start_target(a, b, x, tolerance_));
     x = cg_.solveWithGuess(b, x);
     return {static_cast<int>(cg_.iterations()), cg_.error(), ms_setup, true};
   }
 
  private:
   const char* name_;
-  double tolerance_;
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Preconditioner> cg_;
 };
 

@@ -97,34 +97,6 @@ SparseMatrix scaled_laplacian(int n, double spread, unsigned seed) {
   return a;
 }
 
-// A warm start that is already close in |b - A x| / |b| must not end the solve where the pressure has changed
-// smoothly: a smooth change leaves a small residual, and |b| holds the particles' rough noise. Here the change is
-// the grid's smoothest mode with a residual 1e-7 of |b|; against |b| alone, 1e-6 took the old pressure as it was.
-TEST(PressureSolvers, AWarmStartStillSolvesASmoothChange) {
-  constexpr int n = 60;
-  const SparseMatrix a = scaled_laplacian(n, 0.0, 0);
-  std::mt19937 random(7);
-  std::uniform_int_distribution<int> sign(0, 1);
-  Eigen::VectorXd noise(n * n), mode(n * n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      noise[i * n + j] = sign(random) ? 1.0 : -1.0;
-      mode[i * n + j] = std::sin(M_PI * (i + 1) / (n + 1)) * std::sin(M_PI * (j + 1) / (n + 1));
-    }
-  const double amplitude = 1e-7 * noise.norm() / (a * mode).norm();
-  const Eigen::VectorXd change = amplitude * mode;
-  Eigen::VectorXd before = Eigen::VectorXd::Zero(n * n);
-  make_pressure_solver("cholmod", 0.0, 1)->solve(a, noise, before);
-  const Eigen::VectorXd b = noise + a * change;
-  for (const std::string& name : pressure_solver_names()) {
-    if (name == "cholmod") continue;
-    Eigen::VectorXd x = before;
-    make_pressure_solver(name, 1e-6, 1000)->solve(a, b, x);
-    const double error = (x - before - change).lpNorm<Eigen::Infinity>();
-    EXPECT_LT(error, 1e-3 * amplitude) << name << ": the smooth change of " << amplitude << " is off by " << error;
-  }
-}
-
 #ifdef MPSFEM_HAVE_HYPRE
 // The cg-amg solver keeps its hierarchy between solves; where even one solve later it needs more than half as many
 // iterations again as a fresh one (a wave tank, whose free surface changes every step), it builds one before

@@ -44,15 +44,6 @@ std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, do
 
 double relative_residual(const SparseMatrix& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x);
 
-// The |b - A x| / |b| at which an iterative solve that starts from x stops: `tolerance` times the start's own
-// relative residual (at least kWarmStartFloor). Against |b| alone, a warm start from the last step's pressure
-// already meets a loose tolerance where the pressure has changed smoothly since (a smooth error leaves a small
-// residual, and |b| holds the particles' noise), so few or no iterations ran and the pressure lagged behind
-// the flow from step to step: the elastic obstacle's plate peaked at 15.6 mm with 1e-6 against 31.0 mm with
-// 1e-10 (fluid-mps/CASE.md, "The solver tolerance and the warm start").
-inline constexpr double kWarmStartFloor = 1e-10;
-double warm_start_target(const SparseMatrix& a, const Eigen::VectorXd& b, const Eigen::VectorXd& x, double tolerance);
-
 #ifdef MPSFEM_HAVE_HYPRE
 std::unique_ptr<PressureSolver> make_hypre_amg_solver(double tolerance, int max_iterations);        // "cg-amg"
 std::unique_ptr<PressureSolver> make_hypre_fresh_amg_solver(double tolerance, int max_iterations);  // "cg-amg-fresh"

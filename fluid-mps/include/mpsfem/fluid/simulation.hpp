@@ -44,7 +44,7 @@ struct FluidSettings {
   double pair_strength = 1.0;
   double shifting = 0.0;  // coefficient A of particle shifting (particle_shifting.hpp); 0: off
   std::string ppe_solver = default_pressure_solver();  // see ppe_solvers.hpp and CASE.md
-  double ppe_tolerance = 1e-6;  // residual reduction from the warm start (warm_start_target, CASE.md)
+  double ppe_tolerance = 1e-6;  // relative residual; the pressure to 7e-9 of its converged value (CASE.md)
   int ppe_max_iterations = 2000;
   int reorder_every = 20;  // steps between reorderings of the particles by cell
   TimeStepControl time{2e-4, false, 0.2, 10.0, 1e-7, 1e-3};
