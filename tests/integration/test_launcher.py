@@ -6,6 +6,8 @@ import json
 import signal
 
 from coupled_runs import demo_case, start, write_case
+from mpsfem_launch.processes import Process, stop_all
+from mpsfem_launch.run import _cause
 from test_faults import alive, check_recording, finish, wait_for_windows
 
 
@@ -24,9 +26,6 @@ def test_ctrl_c_stops_every_process_and_keeps_the_outputs(tmp_path):
 
 def test_a_participant_the_coupler_aborted_is_not_named_as_the_cause(tmp_path):
     # The structure, aborted by the coupler, may exit a moment before the coupler that stopped the run.
-    from mpsfem_launch.processes import Process, stop_all
-    from mpsfem_launch.run import _cause
-
     coupler = Process("coupler", ["sh", "-c", "sleep 0.5; echo 'window did not converge'; exit 3"], tmp_path / "c.log")
     aborted = Process("structure", ["sh", "-c", "echo 'aborted by the coupler: window did not converge'; exit 1"],
                       tmp_path / "s.log")

@@ -72,9 +72,7 @@ def _cause(processes: list[Process], first: Process) -> Process:
     coupler does; its log then names the coupler as the cause."""
     coupler = next((p for p in processes if p.role == "coupler"), None)
     aborted = any("aborted by the coupler" in line for line in first.tail)
-    if coupler is not None and first is not coupler and aborted and coupler.popen.returncode not in (None, 0):
-        return coupler
-    return first
+    return coupler if aborted and coupler is not None and coupler.popen.returncode != 0 else first
 
 
 def _report_failure(processes: list[Process], first: Process, scene: Scene) -> None:

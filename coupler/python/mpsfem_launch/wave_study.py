@@ -68,6 +68,11 @@ def parse_dt(setting: str, case_dt: float) -> tuple[str, bool, float]:
     return f"dt{dt:g}", False, dt
 
 
+# What h5py raises on a record that is missing, lacks a dataset, or was left half-written by a killed writer
+# (RuntimeError): each reader below then takes it as no record.
+UNREADABLE = (OSError, KeyError, RuntimeError)
+
+
 def read_fluid(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     with h5py.File(path, "r", swmr=True) as f:
         steps = f["steps"][()] if "steps" in f else np.zeros((0, 7))
@@ -78,7 +83,7 @@ def read_fluid(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
 def _covered_end(run: Path) -> float:
     try:
         steps, _ = read_fluid(run / "fluid.h5")
-    except (OSError, KeyError, RuntimeError):  # RuntimeError: h5py on a file whose writer was killed mid-write
+    except UNREADABLE:
         return -math.inf
     return float(steps[-1, 0]) if len(steps) else -math.inf
 
@@ -91,7 +96,7 @@ def _last_snapshot_time(run: Path) -> float | None:
     try:
         with h5py.File(snapshots[-1], "r") as f:
             return float(f.attrs["time"])
-    except (OSError, KeyError):
+    except UNREADABLE:
         return None
 
 
@@ -154,7 +159,7 @@ def analyse_run(case: dict, run: Path, gauge: str = DEFAULT_GAUGE, pair: tuple[s
            "incident_height_m": nan, "periods": 0}
     try:
         steps, probes = read_fluid(run / "fluid.h5")
-    except (OSError, KeyError):
+    except UNREADABLE:
         return row
     steps = steps[steps[:, 0] <= t_max + 1e-9]
     probes = {name: p[p[:, 0] <= t_max + 1e-9] for name, p in probes.items()}
