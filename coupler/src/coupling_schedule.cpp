@@ -119,6 +119,8 @@ class Windows {
       if (result.data.count("failed")) {
         WindowPass out;
         out.failed = read_result(hub_, "fluid", [&] { return result.reader().text("failed"); });
+        // A row of NaN keeps fluid/result row for row with fluid/advance.
+        recorder_.fluid_result(time, std::vector<double>(points_, std::numeric_limits<double>::quiet_NaN()));
         return out;
       }
       const auto& pressure = read_result(hub_, "fluid", [&]() -> const std::vector<double>& {

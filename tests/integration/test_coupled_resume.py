@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from coupled_runs import ROOT, launch, open_recording, write_case
+from mpsfem_launch.coupling_metrics import Recording, accepted_substeps, fluid_work
 
 END, STOP = 0.06, 0.03
 FINER_DT = 2.5e-4  # the third run goes on from STOP with half the time step
@@ -146,6 +147,19 @@ def test_a_pack_keeps_only_the_restart_point_and_takes_less_room(from_pack):
         assert f.attrs["case"] in ("stopped.toml", b"stopped.toml"), f.attrs["case"]
     # Measured: the three records and the snapshot take 18% of the run folder's HDF5 bytes.
     assert _bytes(packed) < 0.5 * _bytes(cut_short), (_bytes(packed), _bytes(cut_short))
+
+
+def test_a_pack_keeps_the_fluid_rows_of_the_accepted_passes(from_pack):
+    cut_short, packed, _ = from_pack
+    with open_recording(cut_short) as f, open_recording(packed) as g:
+        accepted = accepted_substeps(f, f["windows/tick"].shape[0])
+        iterations, k = g["windows/iterations"][()], int(g.attrs["substeps"])
+        for name in ("advance/tick", "advance/iter", "advance/position", "result/pressure"):
+            np.testing.assert_array_equal(g["fluid/" + name][()], f["fluid/" + name][()][accepted])
+    assert iterations.max() > 1  # there were passes to drop
+    assert len(accepted) > accepted.sum() == k * (len(iterations) - 1)  # k rows per completed window
+    assert Recording.read(packed / "interface.h5").fluid is not None
+    assert fluid_work(Recording.read(packed / "interface.h5")) == fluid_work(Recording.read(cut_short / "interface.h5"))
 
 
 def test_a_run_resumed_from_its_pack_is_the_run_resumed_in_place(runs, from_pack):

@@ -65,6 +65,18 @@ def test_failed_passes_are_recorded_as_such(runs):
     assert failed == [tuple(p) for p in FAILED]
 
 
+def test_the_fluid_record_has_a_nan_row_where_a_pass_failed(runs):
+    _, _, failing_run = runs
+    with open_recording(failing_run) as f:
+        window, substep, iteration = (f["fluid/advance/" + n][()] for n in ("window", "substep", "iter"))
+        pressure, result_tick = f["fluid/result/pressure"][()], f["fluid/result/tick"][()]
+        advance_tick = f["fluid/advance/tick"][()]
+    np.testing.assert_array_equal(result_tick, advance_tick)  # row for row
+    nan_rows = np.flatnonzero(np.isnan(pressure).all(axis=1))
+    assert [(int(window[r]), int(iteration[r]) + 1, int(substep[r])) for r in nan_rows] == [(w, p, 2) for w, p in FAILED]
+    assert np.isfinite(np.delete(pressure, nan_rows, axis=0)).all()
+
+
 def test_a_retry_halves_the_change_from_the_window_start_carried_on(runs):
     _, _, failing_run = runs
     with open_recording(failing_run) as f:

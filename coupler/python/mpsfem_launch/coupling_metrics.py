@@ -41,7 +41,7 @@ class Recording:
             fluid = None
             if "fluid/advance/velocity" in f:
                 fluid = {k: f[k][()] for k in ("fluid/points/normal", "fluid/points/area", "mapping/node_of_point")}
-                accepted = _accepted_substeps(f, windows)
+                accepted = accepted_substeps(f, windows)
                 fluid["fluid/advance/velocity"] = f["fluid/advance/velocity"][()][accepted]
                 pressure = f["fluid/result/pressure"][()]  # a run that failed has one ADVANCE more than RESULTs
                 fluid["fluid/result/pressure"] = pressure[accepted[: len(pressure)]]
@@ -60,8 +60,8 @@ class Recording:
             )
 
 
-def _accepted_substeps(f: h5py.File, windows: int) -> np.ndarray:
-    """Mask of the fluid rows of each completed window's last pass."""
+def accepted_substeps(f: h5py.File, windows: int) -> np.ndarray:
+    """Mask of the fluid/advance rows of each completed window's last pass."""
     window, iteration = f["fluid/advance/window"][()], f["fluid/advance/iter"][()]
     last = f["windows/iterations"][1:windows] - 1  # per completed window
     done = (window >= 1) & (window <= len(last))

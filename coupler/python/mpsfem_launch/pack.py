@@ -4,7 +4,8 @@ a run longer than a session goes on on the next machine (`./mpsfem pack DEST run
 study's own command, with --resume for a run).
 
 Kept: every case.toml, done.json and timing.json; fluid.h5, structure.h5 and interface.h5 (shuffled and deflated,
-bit for bit the same values). Of the particle snapshots only a run's restart point, and only where the run has
+bit for bit the same values), interface.h5's per-substep fluid rows only for the pass each window accepted (an
+implicitly coupled run records every pass; the accepted ones are all that its figures of merit read). Of the particle snapshots only a run's restart point, and only where the run has
 not reached its case's end: the latest complete snapshot (fluid only) or the one at the latest window end where
 the fluid, the structure and the coupler all saved their state (coupled; restart_point.py). Left out: logs, every
 other snapshot, the XDMF index (the fluid writes it again when it resumes), pids.json and fluid.h5.before-resume.
@@ -20,7 +21,9 @@ import tomllib
 from pathlib import Path
 
 import h5py
+import numpy as np
 
+from .coupling_metrics import accepted_substeps
 from .restart_point import common_restart_tick, complete_snapshots
 
 RECORDS = ("fluid.h5", "structure.h5", "interface.h5")
@@ -70,13 +73,48 @@ def restart_snapshot(run: Path) -> Path | None:
     return snapshots[max(snapshots)]
 
 
-def _deflate(source: Path, dest: Path, root: Path) -> None:
-    # h5clear: a writer that was killed leaves the SWMR flag set, and h5repack would refuse the file.
-    subprocess.run(["h5clear", "-s", str(source)], capture_output=True)
+def _clear_writer_flag(file: Path) -> None:
+    # A writer that was killed leaves the SWMR flag set, and h5repack or h5py's "r+" would refuse the file.
+    subprocess.run(["h5clear", "-s", str(file)], capture_output=True)
+
+
+def _deflate(source: Path, dest: Path, root: Path, folder: Path | None = None) -> None:
+    """h5repack source into dest; folder: where the file's relative paths start (source's own folder unless given)."""
+    _clear_writer_flag(source)
     done = subprocess.run(["h5repack", "-f", "SHUF", "-f", "GZIP=4", str(source), str(dest)], capture_output=True, text=True)
     if done.returncode != 0:
         raise PackError(f"pack: h5repack {source}: {done.stderr.strip() or done.stdout.strip()}")
-    _relative_paths(dest, source.parent.resolve(), root)
+    _relative_paths(dest, (folder or source.parent).resolve(), root)
+
+
+def _keep_rows(dataset: h5py.Dataset, keep: np.ndarray) -> None:
+    rows = dataset[()][keep]
+    dataset.resize(len(rows), axis=0)
+    dataset[...] = rows
+
+
+def _keep_accepted_passes(file: Path) -> str | None:
+    """Drops the fluid/advance and fluid/result rows of passes a window did not accept (and any result row that no
+    advance row answers for: a recording whose advance rows an earlier pack left out). Says what it did, or None when
+    there was nothing to drop."""
+    with h5py.File(file, "r+") as f:
+        if "fluid/advance/iter" not in f:
+            if "fluid/result/tick" not in f:
+                return None
+            dropped = f["fluid/result/tick"].shape[0]
+            del f["fluid/result"]
+            return f"{file.name}: {dropped} fluid/result rows with no fluid/advance rows left out"
+        advance_tick, result_tick = f["fluid/advance/tick"][()], f["fluid/result/tick"][()]
+        answered = min(len(advance_tick), len(result_tick))  # a failed run has one ADVANCE more than RESULTs
+        lead = len(result_tick) - answered  # rows carried from before an earlier pack's resume
+        if not np.array_equal(result_tick[lead:], advance_tick[:answered]):
+            return f"{file.name}: fluid/result is not row for row with fluid/advance (recorded before that rule): kept whole"
+        accepted = accepted_substeps(f, f["windows/tick"].shape[0])
+        for dataset in f["fluid/advance"].values():
+            _keep_rows(dataset, accepted)
+        for dataset in f["fluid/result"].values():
+            _keep_rows(dataset, np.concatenate([np.zeros(lead, dtype=bool), accepted[:answered]]))
+        return f"{file.name}: fluid rows of the accepted passes kept, {int(accepted.sum())} of {len(accepted)}"
 
 
 def _relative_paths(file: Path, folder: Path, root: Path) -> None:
@@ -98,9 +136,18 @@ def _pack_folder(source: Path, dest: Path, root: Path) -> list[str]:
         if (source / name).exists():
             shutil.copyfile(source / name, dest / name)
     for name in RECORDS:
-        if (source / name).exists():
-            _deflate(source / name, dest / name, root)
-            lines.append(f"{dest / name}: {(source / name).stat().st_size / 1e6:.1f} -> {(dest / name).stat().st_size / 1e6:.1f} MB")
+        if not (source / name).exists():
+            continue
+        record = source / name
+        if name == "interface.h5":  # thinned on a copy: the run's own record stays whole
+            record = dest / (name + ".thinning")
+            shutil.copyfile(source / name, record)
+            _clear_writer_flag(record)
+            lines += [line for line in [_keep_accepted_passes(record)] if line]
+        _deflate(record, dest / name, root, folder=source)
+        if record != source / name:
+            record.unlink()
+        lines.append(f"{dest / name}: {(source / name).stat().st_size / 1e6:.1f} -> {(dest / name).stat().st_size / 1e6:.1f} MB")
     if (source / "fluid.h5").exists() and (source / "case.toml").exists() and not _reached_end(source):
         snapshot = restart_snapshot(source)
         if snapshot is None:
