@@ -191,10 +191,13 @@ def choose_snapshots(snaps: list[tuple[float, Path]], times: list[float] | None,
     return [snaps[i] for i in picked]
 
 
-def _view(case: dict) -> tuple[tuple[float, float], tuple[float, float]] | None:
+def _view(case: dict) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The region a snapshot panel shows: around the first body, or else the whole tank with its walls."""
     bodies = case.get("bodies", [])
     if not bodies:
-        return None
+        margin = 3.0 * float(case.get("fluid", {}).get("spacing", 0.0))  # the wall and dummy layers
+        tank = case.get("tank", {})
+        return (-margin, float(tank.get("width", 1.0)) + margin), (-margin, float(tank.get("height", 1.0)) + margin)
     b = bodies[0]
     (x0, y0), (x1, y1) = b["start"], b["end"]
     return (min(x0, x1) - 0.4, max(x0, x1) + 0.4), (min(y0, y1) - 0.35, max(y0, y1) + 0.15)
@@ -228,19 +231,18 @@ def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, bodies:
     for time, snap in chosen:
         with h5py.File(snap, "r") as f:
             pos, vel, p, kind = f["position"][()], f["velocity"][()], f["pressure"][()], f["kind"][()]
-        if view:
-            inside = (pos[:, 0] >= view[0][0]) & (pos[:, 0] <= view[0][1]) & (pos[:, 1] >= view[1][0]) & (pos[:, 1] <= view[1][1])
-        else:
-            inside = np.ones(len(pos), dtype=bool)
+        inside = (pos[:, 0] >= view[0][0]) & (pos[:, 0] <= view[0][1]) & (pos[:, 1] >= view[1][0]) & (pos[:, 1] <= view[1][1])
         frames.append((time, pos, vel, p, inside & (kind == 0), inside & (kind != 0)))
     shown = np.concatenate([p[fluid] for _, _, _, p, fluid, _ in frames]) / 1000
     low, high = np.percentile(shown, [0.5, 99.5]) if len(shown) else (0.0, 1.0)
-    width = (view[0][1] - view[0][0]) if view else float(case.get("tank", {}).get("width", 1.0))
+    width, height = view[0][1] - view[0][0], view[1][1] - view[1][0]
     per_mps = 0.04 * width  # the arrow length of 1 m/s, in plot units (m)
     lines, scale = displaced_bodies(bodies, [time for time, _ in chosen]) if bodies else ([[]] * n, 1.0)
-    fig, axes = plt.subplots(n, 1, figsize=(10, 0.6 + (3.2 if view else 2.6) * n), squeeze=False)
+    panel = 0.9 + 8.3 * height / width  # the axes take about 8.3 of the figure's 10 inches: no empty band
+    fig, axes = plt.subplots(n, 1, figsize=(10, 0.6 + panel * n), squeeze=False)
+    spacing = float(case.get("fluid", {}).get("spacing", 0.01 * width))
+    size = (0.8 * spacing / width * 8.3 * 72) ** 2  # a marker about a particle wide (points^2)
     for ax, (time, pos, vel, p, fluid, solid), centrelines in zip(axes[:, 0], frames, lines):
-        size = 4 if view else 0.5
         ax.scatter(pos[solid, 0], pos[solid, 1], s=size, c="0.6", lw=0)
         sc = ax.scatter(pos[fluid, 0], pos[fluid, 1], s=size, c=p[fluid] / 1000, cmap="jet", lw=0, vmin=low, vmax=high)
         fig.colorbar(sc, ax=ax, label="p [kPa]", pad=0.01, extend="both")
@@ -256,9 +258,8 @@ def _snapshots(file: Path, chosen: list[tuple[float, Path]], case: dict, bodies:
         if centrelines:
             ax.legend(fontsize=7, loc="lower right")
         ax.set_aspect("equal")
-        if view:
-            ax.set_xlim(*view[0])
-            ax.set_ylim(*view[1])
+        ax.set_xlim(*view[0])
+        ax.set_ylim(*view[1])
         ax.set_title(f"t = {time:.3f} s (particle pressures, {NO_FILTERING}; arrows: velocity, subsampled)",
                      fontsize=8)
         ax.set_ylabel("y [m]")
