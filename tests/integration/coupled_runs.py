@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import subprocess
 import sys
 import tomllib
@@ -45,9 +46,12 @@ def launch(case_file: Path, output: Path, timeout: float = 120.0) -> subprocess.
 
 
 def start(case_file: Path, output: Path) -> subprocess.Popen:
+    # SIGINT as on a terminal, even where the suite itself was started in the background with SIGINT ignored
+    # (which Python, and so the launcher, would inherit and keep).
     return subprocess.Popen(
         [sys.executable, "-m", "mpsfem_launch", "run", str(case_file), "--output", str(output)],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ),
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
 
 
