@@ -94,26 +94,20 @@ def _keep_rows(dataset: h5py.Dataset, keep: np.ndarray) -> None:
 
 
 def _keep_accepted_passes(file: Path) -> str | None:
-    """Drops the fluid/advance and fluid/result rows of passes a window did not accept (and any result row that no
-    advance row answers for: a recording whose advance rows an earlier pack left out). Says what it did, or None when
-    there was nothing to drop."""
+    """Drops the fluid/advance and fluid/result rows of passes a window did not accept. Says what it did, or None
+    when the record holds no per-substep fluid rows."""
     with h5py.File(file, "r+") as f:
         if "fluid/advance/iter" not in f:
-            if "fluid/result/tick" not in f:
-                return None
-            dropped = f["fluid/result/tick"].shape[0]
-            del f["fluid/result"]
-            return f"{file.name}: {dropped} fluid/result rows with no fluid/advance rows left out"
+            return None
         advance_tick, result_tick = f["fluid/advance/tick"][()], f["fluid/result/tick"][()]
-        answered = min(len(advance_tick), len(result_tick))  # a failed run has one ADVANCE more than RESULTs
-        lead = len(result_tick) - answered  # rows carried from before an earlier pack's resume
-        if not np.array_equal(result_tick[lead:], advance_tick[:answered]):
+        # Row for row (protocol/SPEC.md); a run that failed has one ADVANCE more than RESULTs.
+        if not np.array_equal(result_tick, advance_tick[: len(result_tick)]):
             return f"{file.name}: fluid/result is not row for row with fluid/advance (recorded before that rule): kept whole"
         accepted = accepted_substeps(f, f["windows/tick"].shape[0])
         for dataset in f["fluid/advance"].values():
             _keep_rows(dataset, accepted)
         for dataset in f["fluid/result"].values():
-            _keep_rows(dataset, np.concatenate([np.zeros(lead, dtype=bool), accepted[:answered]]))
+            _keep_rows(dataset, accepted[: len(result_tick)])
         return f"{file.name}: fluid rows of the accepted passes kept, {int(accepted.sum())} of {len(accepted)}"
 
 
