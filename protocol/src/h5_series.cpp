@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -252,11 +253,15 @@ void H5Series::carry_until(const std::filesystem::path& from, std::int64_t last_
     for (const auto& s : series_) {
       std::string group = parent(s->path_);
       while (!group.empty() && !exists(old, group + "/tick")) group = parent(group);
-      if (group.empty() || !exists(old, s->path_)) continue;
+      if (group.empty()) continue;
       std::vector<hsize_t> shape;
       const std::vector<std::int64_t> ticks = read_all<std::int64_t>(old, group + "/tick", H5T_NATIVE_INT64, shape, from);
       std::uint64_t keep = 0;
       while (keep < ticks.size() && ticks[keep] <= last_tick) ++keep;
+      if (!exists(old, s->path_)) {  // left out of the earlier file (a pack drops what can be derived)
+        s->write_not_kept(keep);
+        continue;
+      }
       const auto check_shape = [&](const std::vector<hsize_t>& got) {
         if (got.size() != s->row_.size() + 1 || !std::equal(s->row_.begin(), s->row_.end(), got.begin() + 1))
           throw std::runtime_error(from.string() + ": " + s->path_ + ": its rows have another shape than this run's");
@@ -282,6 +287,14 @@ void H5Series::carry_until(const std::filesystem::path& from, std::int64_t last_
 
 H5Series::Series::Series(std::int64_t dataset, std::string path, std::vector<std::uint64_t> row, bool integer)
     : dataset_(dataset), path_(std::move(path)), row_(std::move(row)), row_size_(product(row_)), integer_(integer) {}
+
+void H5Series::Series::write_not_kept(std::uint64_t rows) {
+  if (integer_) {
+    write(std::vector<std::int64_t>(rows * row_size_, -1).data(), rows);
+  } else {
+    write(std::vector<double>(rows * row_size_, std::numeric_limits<double>::quiet_NaN()).data(), rows);
+  }
+}
 
 void H5Series::Series::write(const void* data, std::uint64_t rows) {
   if (rows == 0) return;

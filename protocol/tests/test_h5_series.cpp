@@ -159,6 +159,41 @@ TEST(H5Series, CarryUntilKeepsEachGroupsRowsUpToTheTick) {
   H5Fclose(h);
 }
 
+TEST(H5Series, CarryUntilFillsASeriesTheEarlierFileLeftOutRowForRowWithItsTicks) {
+  // A packed record leaves a derivable series out; the resumed run's rows must still line up with the ticks.
+  const auto before = scratch("left_out_before.h5"), after = scratch("left_out_after.h5");
+  {
+    H5Series out(before);
+    auto& tick = out.series("g/tick", {}, true);
+    out.start();
+    for (std::int64_t t = 1; t <= 5; ++t) tick.append(t);
+    out.flush();
+  }
+  H5Series out(after);
+  auto& tick = out.series("g/tick", {}, true);
+  auto& position = out.series("g/position", {2});
+  auto& count = out.series("g/count", {}, true);
+  out.start();
+  out.carry_until(before, 3);
+  EXPECT_EQ(tick.rows(), 3u);
+  EXPECT_EQ(position.rows(), 3u);
+  EXPECT_EQ(count.rows(), 3u);
+  tick.append(std::int64_t{4});
+  position.append(std::vector<double>{0.5, 1.5});
+  count.append(std::int64_t{7});
+  out.flush();
+  const hid_t h = H5Fopen(after.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  ASSERT_GE(h, 0);
+  std::vector<hsize_t> dims;
+  const auto values = read_all(h, "g/position", dims);
+  ASSERT_EQ(values.size(), 8u);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_TRUE(std::isnan(values[i])) << i;
+  EXPECT_EQ(values[6], 0.5);
+  EXPECT_EQ(values[7], 1.5);
+  EXPECT_EQ(read_all(h, "g/count", dims), (std::vector<double>{-1, -1, -1, 7}));
+  H5Fclose(h);
+}
+
 TEST(H5Series, CarryUntilRefusesRowsOfAnotherShape) {
   const auto before = scratch("shape_before.h5"), after = scratch("shape_after.h5");
   {

@@ -154,8 +154,9 @@ def test_a_pack_keeps_the_fluid_rows_of_the_accepted_passes(from_pack):
     with open_recording(cut_short) as f, open_recording(packed) as g:
         accepted = accepted_substeps(f, f["windows/tick"].shape[0])
         iterations, k = g["windows/iterations"][()], int(g.attrs["substeps"])
-        for name in ("advance/tick", "advance/iter", "advance/position", "result/pressure"):
+        for name in ("advance/tick", "advance/iter", "advance/velocity", "result/tick", "result/pressure"):
             np.testing.assert_array_equal(g["fluid/" + name][()], f["fluid/" + name][()][accepted])
+        assert "fluid/advance/position" not in g and "fluid/advance/position" in f  # derivable: left out
     assert iterations.max() > 1  # there were passes to drop
     assert len(accepted) > accepted.sum() == k * (len(iterations) - 1)  # k rows per completed window
     assert Recording.read(packed / "interface.h5").fluid is not None
@@ -167,6 +168,13 @@ def test_a_run_resumed_from_its_pack_is_the_run_resumed_in_place(runs, from_pack
     with open_recording(resumed) as f, open_recording(from_pack[2]) as g:
         np.testing.assert_array_equal(g["structure/result/tick"][()], f["structure/result/tick"][()])
         np.testing.assert_array_equal(g["structure/result/displacement"][()], f["structure/result/displacement"][()])
+        # The positions the pack left out come back as NaN rows, so the record stays row for row with its ticks.
+        restart = round(STOP / float(g.attrs["seconds_per_tick"]))
+        tick, position = g["fluid/advance/tick"][()], g["fluid/advance/position"][()]
+        assert len(position) == len(tick)
+        assert np.isnan(position[tick <= restart]).all() and (tick <= restart).any()
+        after = f["fluid/advance/tick"][()] > restart
+        np.testing.assert_array_equal(position[tick > restart], f["fluid/advance/position"][()][after])
     with h5py.File(resumed / "fluid.h5", "r") as f, h5py.File(from_pack[2] / "fluid.h5", "r") as g:
         outcome = slice(0, 7)  # time .. ppe_unknowns; the other columns are wall-clock times
         np.testing.assert_array_equal(g["steps"][:, outcome], f["steps"][:, outcome])

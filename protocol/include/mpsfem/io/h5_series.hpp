@@ -41,8 +41,9 @@ class H5Series {
 
   // After start(), for a resumed run: appends to every series the leading rows of the dataset of the same
   // path in `from` (an earlier file of the same layout) whose tick is at most `last_tick`. A series' ticks
-  // are the `tick` dataset of its nearest enclosing group that has one; a series without such a group, or
-  // missing in `from`, gets no rows. Throws naming the dataset when its row shape differs.
+  // are the `tick` dataset of its nearest enclosing group that has one; a series without such a group gets
+  // no rows, and one missing in `from` gets as many rows as its group's ticks of NaN (-1 for an integer
+  // series), so that it stays row for row with them. Throws naming the dataset when its row shape differs.
   void carry_until(const std::filesystem::path& from, std::int64_t last_tick);
 
   const std::filesystem::path& file() const { return file_; }
@@ -59,6 +60,7 @@ class H5Series {
     friend class H5Series;
     Series(std::int64_t dataset, std::string path, std::vector<std::uint64_t> row, bool integer);
     void write(const void* data, std::uint64_t rows = 1);
+    void write_not_kept(std::uint64_t rows);  // NaN rows (-1 for an integer series)
     std::int64_t dataset_;
     std::string path_;
     std::vector<std::uint64_t> row_;
