@@ -154,13 +154,14 @@ def test_a_pack_keeps_the_fluid_rows_of_the_accepted_passes(from_pack):
     with open_recording(cut_short) as f, open_recording(packed) as g:
         accepted = accepted_substeps(f, f["windows/tick"].shape[0])
         iterations, k = g["windows/iterations"][()], int(g.attrs["substeps"])
-        for name in ("advance/tick", "advance/iter", "advance/velocity", "result/tick", "result/pressure"):
+        for name in ("advance/tick", "advance/iter", "result/tick", "result/pressure"):
             np.testing.assert_array_equal(g["fluid/" + name][()], f["fluid/" + name][()][accepted])
-        assert "fluid/advance/position" not in g and "fluid/advance/position" in f  # derivable: left out
+        for name in ("fluid/advance/position", "fluid/advance/velocity"):  # derivable: left out
+            assert name not in g and name in f
     assert iterations.max() > 1  # there were passes to drop
     assert len(accepted) > accepted.sum() == k * (len(iterations) - 1)  # k rows per completed window
-    assert Recording.read(packed / "interface.h5").fluid is not None
-    assert fluid_work(Recording.read(packed / "interface.h5")) == fluid_work(Recording.read(cut_short / "interface.h5"))
+    with pytest.raises(ValueError, match="pack"):  # the fluid-side energy needs the run's own record
+        fluid_work(Recording.read(packed / "interface.h5"))
 
 
 def test_a_run_resumed_from_its_pack_is_the_run_resumed_in_place(runs, from_pack):
@@ -170,11 +171,13 @@ def test_a_run_resumed_from_its_pack_is_the_run_resumed_in_place(runs, from_pack
         np.testing.assert_array_equal(g["structure/result/displacement"][()], f["structure/result/displacement"][()])
         # The positions the pack left out come back as NaN rows, so the record stays row for row with its ticks.
         restart = round(STOP / float(g.attrs["seconds_per_tick"]))
-        tick, position = g["fluid/advance/tick"][()], g["fluid/advance/position"][()]
-        assert len(position) == len(tick)
-        assert np.isnan(position[tick <= restart]).all() and (tick <= restart).any()
-        after = f["fluid/advance/tick"][()] > restart
-        np.testing.assert_array_equal(position[tick > restart], f["fluid/advance/position"][()][after])
+        tick, after = g["fluid/advance/tick"][()], f["fluid/advance/tick"][()] > restart
+        assert (tick <= restart).any()
+        for name in ("fluid/advance/position", "fluid/advance/velocity"):
+            values = g[name][()]
+            assert len(values) == len(tick)
+            assert np.isnan(values[tick <= restart]).all()
+            np.testing.assert_array_equal(values[tick > restart], f[name][()][after])
     with h5py.File(resumed / "fluid.h5", "r") as f, h5py.File(from_pack[2] / "fluid.h5", "r") as g:
         outcome = slice(0, 7)  # time .. ppe_unknowns; the other columns are wall-clock times
         np.testing.assert_array_equal(g["steps"][:, outcome], f["steps"][:, outcome])

@@ -92,12 +92,16 @@ def fluid_work(r: Recording) -> float:
     """sum over substeps of dt * sum_j (-p_j A_j n_j) . v_j, with each normal turned by its node's
     substep rotation, as the coupler turned it."""
     if r.fluid is None:
-        raise ValueError("the fluid's substeps were not recorded ([coupling] record = \"all\" is needed)")
+        raise ValueError("the fluid's substeps are not in this record ([coupling] record = \"all\" is needed, and "
+                         "`./mpsfem pack` leaves out their velocities: use the run's own record)")
     k, windows = r.substeps, r.force.shape[0]
     normal0 = r.fluid["fluid/points/normal"]
     area = r.fluid["fluid/points/area"]
     node = r.fluid["mapping/node_of_point"]
     velocity = r.fluid["fluid/advance/velocity"][: windows * k].reshape(windows, k, -1, 2)
+    if np.isnan(velocity).any():
+        raise ValueError("the record's substep velocities are NaN where the run went on from a pack (`./mpsfem pack` "
+                         "leaves them out): the fluid-side energy needs the whole run's own record")
     pressure = r.fluid["fluid/result/pressure"][: windows * k].reshape(windows, k, -1)
     elapsed = np.arange(1, k + 1) * r.dt
     theta = substep_rotation(r, elapsed)[:, :, node]

@@ -6,7 +6,9 @@ study's own command, with --resume for a run).
 Kept: every case.toml, done.json and timing.json; fluid.h5, structure.h5 and interface.h5 (shuffled and deflated,
 bit for bit the same values), interface.h5's per-substep fluid rows only for the pass each window accepted (an
 implicitly coupled run records every pass; the accepted ones are all that its figures of merit read), less the
-points' positions (fluid/advance/position: derivable, and no figure reads it). Of the particle snapshots only a
+points' positions and velocities (fluid/advance/position and velocity: derivable from the structure's states; the
+fluid-side energy of `study coupling` reads the velocities, so it is computed on a run's own record, not on a
+pack). Of the particle snapshots only a
 run's restart point, and only where the run has not reached its case's end: the latest complete snapshot (fluid
 only) or the one at the latest window end where the fluid, the structure and the coupler all saved their state
 (coupled; restart_point.py). Left out: logs, every other snapshot, the XDMF index (the fluid writes it again when
@@ -30,7 +32,8 @@ from .restart_point import common_restart_tick, complete_snapshots
 
 RECORDS = ("fluid.h5", "structure.h5", "interface.h5")
 SMALL_FILES = ("case.toml", "done.json", "timing.json")
-DERIVABLE = "fluid/advance/position"
+# The points' kinematics: the structure's states through the mapping give them again.
+DERIVABLE = ("fluid/advance/position", "fluid/advance/velocity")
 
 
 class PackError(Exception):
@@ -111,12 +114,13 @@ def _keep_accepted_passes(file: Path) -> str | None:
             _keep_rows(dataset, accepted)
         for dataset in f["fluid/result"].values():
             _keep_rows(dataset, accepted[: len(result_tick)])
-        # A third of the record, and derivable: the structure's states through the mapping give every point's
-        # position again. A run resumed from the pack carries NaN rows in its place (protocol/SPEC.md, Recording).
-        if DERIVABLE in f:
-            del f[DERIVABLE]
+        # Three quarters of the packed record, and derivable. A run resumed from the pack carries NaN rows in
+        # their place (protocol/SPEC.md, Recording).
+        for name in DERIVABLE:
+            if name in f:
+                del f[name]
         return (f"{file.name}: fluid rows of the accepted passes kept, {int(accepted.sum())} of {len(accepted)}; "
-                f"{DERIVABLE} left out")
+                f"{' and '.join(DERIVABLE)} left out")
 
 
 def _relative_paths(file: Path, folder: Path, root: Path) -> None:
