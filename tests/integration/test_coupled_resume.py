@@ -25,6 +25,7 @@ import pytest
 
 from coupled_runs import ROOT, launch, open_recording, write_case
 from mpsfem_launch.coupling_metrics import Recording, accepted_substeps, fluid_work
+from mpsfem_launch.study import _figures
 
 END, STOP = 0.06, 0.03
 FINER_DT = 2.5e-4  # the third run goes on from STOP with half the time step
@@ -162,6 +163,17 @@ def test_a_pack_keeps_the_fluid_rows_of_the_accepted_passes(from_pack):
     assert len(accepted) > accepted.sum() == k * (len(iterations) - 1)  # k rows per completed window
     with pytest.raises(ValueError, match="pack"):  # the fluid-side energy needs the run's own record
         fluid_work(Recording.read(packed / "interface.h5"))
+
+
+def test_a_coupling_study_row_of_a_packed_run_has_no_fluid_side_but_stays_stable(from_pack, tmp_path):
+    # A coupling study carried to the next machine by `mpsfem pack`: its finished runs' rows lose only the fluid side.
+    (tmp_path / "run").mkdir()
+    shutil.copyfile(from_pack[1] / "interface.h5", tmp_path / "run" / "interface.h5")
+    row = _figures({"k": 4, "exit": 0, "wall_s": 1.0}, tmp_path, None, None)
+    assert row["stable"] and np.isnan(row["work_fluid_J"])
+    with open_recording(from_pack[0]) as f:
+        expected = float(np.sum(f["structure/advance/force"][()] * np.diff(f["structure/result/displacement"][()], axis=0)))
+    assert row["work_structure_J"] == pytest.approx(expected, rel=1e-12)
 
 
 def test_a_run_resumed_from_its_pack_is_the_run_resumed_in_place(runs, from_pack):

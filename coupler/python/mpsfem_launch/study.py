@@ -52,11 +52,16 @@ def _figures(summary: dict, folder: Path, reference: Recording | None, node: int
     row["simulated_s"] = float(r.ticks[-1]) * 1e-9
     row["jump_m"] = float(r.jump.max())
     row["passes"] = float(r.iterations[1:].mean()) if len(r.iterations) > 1 else float("nan")
-    row["work_fluid_J"] = fluid_work(r)
+    try:
+        row["work_fluid_J"] = fluid_work(r)
+        blow_up_signs = (row["jump_m"], row["work_fluid_J"])
+    except ValueError:  # the substeps were not recorded, or a pack left their velocities out: no fluid side
+        row["work_fluid_J"] = float("nan")
+        blow_up_signs = (row["jump_m"],)
     row["work_structure_J"] = structure_work(r)
     if reference is not None and node is not None:
         row["difference"] = difference_against(r, reference, node)
-    row["stable"] = summary["exit"] == 0 and all(math.isfinite(v) for v in (row["jump_m"], row["work_fluid_J"]))
+    row["stable"] = summary["exit"] == 0 and all(math.isfinite(v) for v in blow_up_signs)
     return row
 
 
