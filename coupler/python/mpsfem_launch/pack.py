@@ -8,11 +8,10 @@ bit for bit the same values), interface.h5's per-substep fluid rows only for the
 implicitly coupled run records every pass; the accepted ones are all that its figures of merit read), less the
 points' positions and velocities (fluid/advance/position and velocity: derivable from the structure's states; the
 fluid-side energy of `study coupling` reads the velocities, so it is computed on a run's own record, not on a
-pack). Of the particle snapshots only a
-run's restart point, and only where the run has not reached its case's end: the latest complete snapshot (fluid
-only) or the one at the latest window end where the fluid, the structure and the coupler all saved their state
-(coupled; restart_point.py). Left out: logs, every other snapshot, the XDMF index (the fluid writes it again when
-it resumes), pids.json and fluid.h5.before-resume.
+pack). Of the particle snapshots only a run's restart point, and only where the run has not reached its case's end:
+the latest complete snapshot (fluid only) or the one at the latest window end where the fluid, the structure and
+the coupler all saved their state (coupled; restart_point.py). Left out: logs, every other snapshot, the XDMF index
+(the fluid writes it again when it resumes), pids.json and fluid.h5.before-resume.
 """
 
 from __future__ import annotations
