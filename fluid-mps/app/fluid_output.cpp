@@ -159,7 +159,7 @@ void FluidOutput::record(const Simulation& sim, const StepReport& report) {
                             fastest_fluid_particle(p).speed, static_cast<double>(p.count(Kind::Fluid)),
                             static_cast<double>(report.unknowns), report.ms_neighbours, report.ms_assembly,
                             report.ppe.ms_setup, report.ms_solve - report.ppe.ms_setup, report.ms_rest}});
-  if (sim.steps() % scene_.output_every == 0) pending_snapshots_.push_back(copy_for_snapshot(sim));
+  if (sim.steps() % scene_.fluid.output_every == 0) pending_snapshots_.push_back(copy_for_snapshot(sim));
   if (writing_ == Writing::EachStep) commit();
 }
 
@@ -186,7 +186,7 @@ void FluidOutput::snapshot_now(const Simulation& sim) {
 }
 
 void FluidOutput::finish(const Simulation& sim) {
-  if (sim.steps() % scene_.output_every != 0) snapshot_now(sim);
+  if (sim.steps() % scene_.fluid.output_every != 0) snapshot_now(sim);
 }
 
 }  // namespace mpsfem::fluid

@@ -348,7 +348,6 @@ class AmgCgSolver final : public PressureSolver {
     report.ms_setup = ms_since(begin);
     report.fresh_setup = !reuse;
 
-    const auto iterations_begin = std::chrono::steady_clock::now();
     // A kept hierarchy that has gone bad must not cost much more than a new one: past 1.5 times the
     // iterations of its best solve (and 3) it is rebuilt and CG goes on from where it is.
     const int reuse_limit = reuse && fresh_iterations_ > 0
@@ -365,8 +364,6 @@ class AmgCgSolver final : public PressureSolver {
       conjugate_gradients(a, b, x, max_iterations_ - report.iterations, fresh_iterations);
       report.iterations += fresh_iterations;
     }
-    const double ms_iterations = ms_since(iterations_begin);
-    const double ms_per_iteration = ms_iterations / std::max(1, report.iterations);
     // Whether the kept hierarchy went bad one solve after its build (given up on in mid-solve, or already stale).
     bool failed_at_once = false;
     if (report.fresh_setup) {
@@ -374,16 +371,16 @@ class AmgCgSolver final : public PressureSolver {
       // last hierarchy built before a solve stay the measure of a fresh one.
       if (!reuse) fresh_iterations_ = std::max(1, fresh_iterations);
       failed_at_once = reuse && age_ == 1;
-      setup_ms_ = report.ms_setup;
-      lost_ms_ = 0.0;
+      lost_iterations_ = 0;
       age_ = 0;
     } else {
-      // Rebuild once the iterations this hierarchy costs beyond its best solve add up to its set-up time
-      // (the best, not the first: a first solve from a poor start takes more).
+      // Rebuild once the iterations this hierarchy costs beyond its best solve add up to one fresh solve's (the
+      // best, not the first: a first solve from a poor start takes more). A set-up costs about that much: 4-9
+      // iterations' time at 38k-77k unknowns (CASE.md). Counted in iterations, not in measured time, so that the
+      // run's decisions do not depend on the machine's load and a resumed run takes the same ones.
       fresh_iterations_ = std::min(fresh_iterations_, std::max(1, report.iterations));
-      const int extra = report.iterations - fresh_iterations_;
-      if (extra > 0) lost_ms_ += extra * ms_per_iteration;
-      stale_ = lost_ms_ > setup_ms_;
+      lost_iterations_ += std::max(0, report.iterations - fresh_iterations_);
+      stale_ = lost_iterations_ > fresh_iterations_;
       failed_at_once = stale_ && age_ == 1;
     }
     // Such a hierarchy will go bad as fast again: build one before each solve for a while, then try keeping one
@@ -572,8 +569,7 @@ class AmgCgSolver final : public PressureSolver {
   std::unique_ptr<AmgHierarchy> hierarchy_;
   bool stale_ = false;
   int fresh_iterations_ = 0;  // the fewest of a solve with this hierarchy
-  double setup_ms_ = 0.0;     // its set-up time
-  double lost_ms_ = 0.0;      // time of the iterations it cost beyond fresh_iterations_ since
+  int lost_iterations_ = 0;   // those it cost beyond fresh_iterations_ since
   int age_ = 0;               // solves since the one it was built for
   int build_each_step_ = 0;   // solves left that build their own hierarchy
   std::vector<std::int64_t> next_ids_;

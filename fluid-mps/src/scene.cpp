@@ -46,7 +46,7 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
   }
   s.compressibility = fluid.number_or("compressibility", s.compressibility, Bounds::non_negative());
   s.surface_pressure_depth = fluid.number_or("surface_pressure_depth", s.surface_pressure_depth, Bounds::between(0.0, 2.0));
-  scene.output_every = static_cast<int>(fluid.integer_or("output_every", scene.output_every, Bounds::at_least(1)));
+  s.output_every = static_cast<int>(fluid.integer_or("output_every", s.output_every, Bounds::at_least(1)));
   s.collision_distance = fluid.number_or("collision_distance", s.collision_distance, Bounds::between(0.0, 1.0));
   s.collision_restitution = fluid.number_or("collision_restitution", s.collision_restitution, Bounds::between(0.0, 1.0));
   s.reorder_every = static_cast<int>(fluid.integer_or("reorder_every", s.reorder_every, Bounds::at_least(0)));

@@ -135,6 +135,11 @@ StepReport Simulation::step(double dt) {
 }
 
 StepReport Simulation::advance(double interval) {
+  // A run resumed from a snapshot starts with a new pressure solver, which keeps nothing of earlier solves (cg-amg:
+  // its hierarchy); the run that wrote the snapshot takes a new one at the same step, so that the two go on bit for
+  // bit.
+  if (steps_ % settings_.output_every == 0)
+    solver_ = make_pressure_solver(settings_.ppe_solver, settings_.ppe_tolerance, settings_.ppe_max_iterations);
   if (!settings_.time.adaptive) return step(interval);
   const long first_step = steps_;
   StepReport total;

@@ -26,7 +26,7 @@ shifting = 0.01
 [fluid.free_surface]
 void_asymmetry = 0.2
 [fluid.ppe]
-solver = "cg-ic"   # its result does not depend on timing (cg-amg rebuilds its hierarchy by measured time)
+solver = "cg-ic"   # the one this test's figures were measured with
 [tank]
 width = 0.2
 height = 0.3

@@ -5,8 +5,8 @@
 // to 3 m (gauge at 1 m, past the paddle's evanescent modes, about 0.45 wavelengths; sponge
 // 1.5 m) and l0 = 0.05 m (21 rows of water, H = 3 l0) so a few periods run in under a minute.
 // The fluid is the wave cases' (offset-free gradient, pair stabilisation, shifting: CASE.md,
-// eighth pass); the PPE solver is cg-ic so that the run does not depend on timing (cg-amg decides
-// when to rebuild its hierarchy by the clock). The time step adapts (at most 2e-3 s).
+// eighth pass); the PPE solver is cg-ic, with which the figures below were measured. The time step
+// adapts (at most 2e-3 s).
 // The wave height is the first harmonic fitted at the wave frequency over the window, which
 // splashes disturb less than crest-to-trough readings. Linear theory with the paddle's evanescent
 // modes gives 0.152 m at 1 m (0.15 m far from the paddle); the test allows 15% (runs with cg-ic and

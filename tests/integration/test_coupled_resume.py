@@ -4,7 +4,8 @@ state, and ends where the run that never stopped ends.
 
 The case: the coarse hydrostatic plate of test_hydrostatic_plate.py (implicit coupling, k = 4, MPS fluid with
 fem-beam), 0.06 s whole, and 0.03 s then resumed to 0.06 s. Up to the restart point the
-resumed run's records are the stopped run's, bit for bit (cg-ic: deterministic); after it the interface's history
+resumed run's records are the stopped run's, bit for bit (the default cg-amg decides in iterations, not time,
+when to rebuild its hierarchy); after it the interface's history
 must agree with the whole run's to the coupling tolerance, every window must appear once, and the fluid's steps and
 the structure's rows must follow on without a gap or a repeat. A third run goes on from the same restart point
 with half the time step (a user's fine step through an impact): its steps after the restart point are the finer
@@ -35,7 +36,6 @@ def plate_case(end: float) -> dict:
     with open(ROOT / "cases" / "hydrostatic_plate.toml", "rb") as f:
         case = tomllib.load(f)
     case["fluid"].update(spacing=0.025, output_every=20)  # snapshots every 0.01 s: window ends (k = 4 steps)
-    case["fluid"]["ppe"] = {"solver": "cg-ic"}  # deterministic (cg-amg decides from timings when to rebuild)
     case["time"].update(dt=5e-4, end=end)
     case["probes"][0]["at"] = [0.5, 0.0125]
     return case

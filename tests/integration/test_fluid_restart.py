@@ -1,5 +1,5 @@
 """A fluid-only run resumed from its output goes on as if it had never stopped: a run to 0.08 s
-resumed to 0.16 s matches one straight run to 0.16 s, and a snapshot cut short by a kill is
+resumed to 0.16 s is one straight run to 0.16 s bit for bit, and a snapshot cut short by a kill is
 skipped (and removed) rather than read."""
 
 from __future__ import annotations
@@ -72,16 +72,16 @@ def test_resumed_run_matches_a_straight_run_and_skips_a_broken_snapshot(tmp_path
     a, b = last_snapshot(straight), last_snapshot(resumed)
     assert abs(a["time"] - 0.16) < 1e-9 and abs(b["time"] - 0.16) < 1e-9
     assert (a["body"] == -2).sum() > 0 and np.array_equal(a["body"], b["body"])  # the paddle kept its tag
-    # The only difference is the pressure solver's tolerance (the default 1e-6) carried over 100 steps.
-    assert np.abs(a["position"] - b["position"]).max() < 1e-6
-    assert np.abs(a["pressure"] - b["pressure"]).max() < 1e-4 * np.abs(a["pressure"]).max()
+    # Bit for bit, with the default solver (cg-amg, which keeps its hierarchy between steps): both runs start a
+    # new pressure solver at the restart point, and its set-up decisions are counted in iterations, not time.
+    assert np.array_equal(a["position"], b["position"]) and np.array_equal(a["pressure"], b["pressure"])
 
     # The probe series is one continuous record: every step once, in order, the same values.
     with h5py.File(straight / "fluid.h5", "r") as f, h5py.File(resumed / "fluid.h5", "r") as g:
         sa, sb = f["probes/bottom"][()], g["probes/bottom"][()]
     assert sa.shape == sb.shape == (200, 2)
     assert np.all(np.diff(sb[:, 0]) > 0)
-    assert np.abs(sa[:, 1] - sb[:, 1]).max() < 1e-4 * np.abs(sa[:, 1]).max()
+    assert np.array_equal(sa, sb)
     assert (resumed / "snapshots.xdmf").read_text().count("<Grid Name=\"t") == 5  # steps 0, 50, 100, 150, 200
 
     # The step series: the step's outcome, then its phases' wall-clock ms, which fit in the run's wall time.

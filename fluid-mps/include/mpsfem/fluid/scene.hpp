@@ -26,7 +26,6 @@ struct Scene {
   std::vector<Body> bodies;
   std::vector<Probe> probes;
   double end_time = 0.0;
-  int output_every = 100;  // steps between particle snapshots
 };
 
 // Reads and checks every key this solver owns; errors name the file and the key. With

@@ -47,6 +47,7 @@ struct FluidSettings {
   double ppe_tolerance = 1e-6;  // relative residual; the pressure to 7e-9 of its converged value (CASE.md)
   int ppe_max_iterations = 2000;
   int reorder_every = 20;  // steps between reorderings of the particles by cell
+  int output_every = 100;  // steps between particle snapshots, the run's restart points (see advance())
   TimeStepControl time{2e-4, false, 0.2, 10.0, 1e-7, 1e-3};
   // Fluid particles that leave this box are removed (the particle count only ever drops).
   Vec2 domain_lower{-1e30, -1e30};
@@ -89,7 +90,8 @@ class Simulation {
   // the settings are adaptive, that step taken again from its start as two of half the size (and so on, down to
   // [time] min_dt), until the interval is covered. Body particles keep the velocity they hold throughout, so a
   // coupled substep ends where the coupler puts the body. The report sums the pieces (ppe: the worst residual,
-  // the iterations summed); without adaptive settings this is step(interval).
+  // the iterations summed); without adaptive settings this is step(interval). An interval that starts at a restart
+  // point (steps() a multiple of output_every) starts with a new pressure solver, as a run resumed there does.
   StepReport advance(double interval);
   double next_time_step() const { return choose_time_step(settings_.time, particles_, settings_.spacing); }
 
