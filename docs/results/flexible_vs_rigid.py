@@ -10,7 +10,7 @@ the time both runs cover, or with --windows the given time windows, one impact e
 impacts, while the wave is still ramping in). Per window: the peak pressure at the probe, of the raw samples and of
 their --smooth running mean (plate_peaks.py), and the impact duration, the length of the stretch around the
 running mean's peak over which it stays above --level times that peak (default 0.1). Writes PREFIX.png
-(displacement and pressure histories) and PREFIX.md (the table), and prints the table."""
+(displacement, raw pressure and running-mean pressure histories) and PREFIX.md (the table), and prints the table."""
 
 from __future__ import annotations
 
@@ -94,20 +94,24 @@ def main() -> int:
                          f"{np.mean(duration) * 1e3:.0f} ({std(duration) * 1e3:.0f}) |")
     text = "\n".join(lines) + "\n"
     plt = _plt()
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     mid = mid_displacement(args.flexible)
     axes[0].plot(mid[:, 0], mid[:, 1] * 1e3, lw=0.8)
     axes[0].set_ylabel("mid-plate v [mm]")
     axes[0].set_title("flexible plate: vertical displacement of the middle node (window ends)", fontsize=9)
+    # The raw samples' single-step spikes are ten times the running mean's peaks: each gets its own panel.
     for (name, series), colour in zip(common.items(), ("C0", "C1")):
-        axes[1].plot(series[:, 0], series[:, 1] / 1e3, lw=0.4, color=colour, alpha=0.5, label=f"{name}, raw")
-        axes[1].plot(smooth[name][:, 0], smooth[name][:, 1] / 1e3, lw=1.2, color=colour, label=f"{name}, {ms} mean")
-    for t0, _ in periods:
-        axes[1].axvline(t0, color="0.7", lw=0.4)
-    axes[1].set(xlabel="t [s]", ylabel=f"{args.probe} [kPa]")
-    axes[1].set_title(f"pressure at {args.probe}: raw samples and their {ms} running mean (grey: window cuts)",
-                      fontsize=9)
-    axes[1].legend(fontsize=8)
+        axes[1].plot(series[:, 0], series[:, 1] / 1e3, lw=0.4, color=colour, alpha=0.6, label=name)
+        axes[2].plot(smooth[name][:, 0], smooth[name][:, 1] / 1e3, lw=0.8, color=colour, label=name)
+    titles = (f"pressure at {args.probe}: raw samples (grey: window cuts)",
+              f"pressure at {args.probe}: {ms} running mean of the samples")
+    for ax, title in zip(axes[1:], titles):
+        for t0, _ in periods:
+            ax.axvline(t0, color="0.7", lw=0.4)
+        ax.set_ylabel(f"{args.probe} [kPa]")
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=8, loc="upper left")
+    axes[2].set_xlabel("t [s]")
     start = max(float(r[args.probe][0, 0]) for r in runs.values())
     for ax in axes:
         ax.grid(True, alpha=0.3)
