@@ -38,6 +38,12 @@ def tip_history(run: Path, component: int, body: int) -> np.ndarray:
     return np.column_stack([tick * 1e-9, displacement[:, last_node, component]])
 
 
+def peak(rows: np.ndarray) -> tuple[float, float]:
+    """(t, value) of the largest |value| of a curve."""
+    k = int(np.argmax(np.abs(rows[:, 1])))
+    return float(rows[k, 0]), float(rows[k, 1])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run", type=Path)
@@ -55,8 +61,8 @@ def main() -> None:
     fig, ax = plt.subplots(figsize=(7, 4))
     print(f"{'curve':60s} peak [mm]  at t [s]")
     for name, rows in curves.items():
-        k = int(np.argmax(np.abs(rows[:, 1])))
-        print(f"{name:60s} {rows[k, 1] * 1e3:9.2f}  {rows[k, 0]:.3f}")
+        when, value = peak(rows)
+        print(f"{name:60s} {value * 1e3:9.2f}  {when:.3f}")
         ax.plot(rows[:, 0], rows[:, 1] * 1e3, lw=2.0 if name.startswith("mpsfem") else 1.0, label=name)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(f"tip {args.component} displacement [mm]")

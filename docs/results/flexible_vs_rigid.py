@@ -22,7 +22,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
 from mpsfem_launch.plot import (  # noqa: E402
-    _plt, impact_periods, middle_node, probe_kinds, read_body_displacements, read_case, read_probes)
+    _plt, impact_periods, middle_node, read_body_displacements, read_case, read_probes)
 from mpsfem_launch.wave_analysis import wave_from_case  # noqa: E402
 from plate_peaks import running_mean  # noqa: E402  (beside this script)
 
@@ -32,6 +32,20 @@ def mid_displacement(run: Path) -> np.ndarray:
     record = read_body_displacements(run / "interface.h5")
     node = middle_node(record["nodes"], record["body"], 0)
     return np.column_stack([record["t"], record["displacement"][:, node, 1]])
+
+
+def read_pair(rigid: Path, flexible: Path, probe: str) -> tuple[dict, dict[str, np.ndarray]]:
+    """The flexible run's case, and both runs' (t, p) at the probe up to where the shorter one ends."""
+    runs = {"rigid": read_probes(rigid), "flexible": read_probes(flexible)}
+    end = min(float(r[probe][-1, 0]) for r in runs.values())
+    return read_case(flexible), {name: r[probe][r[probe][:, 0] <= end] for name, r in runs.items()}
+
+
+def wave_periods(case: dict, common: dict[str, np.ndarray]) -> list[tuple[float, float]]:
+    """The impact periods of `./mpsfem plot` over both records: wave periods from the wave's arrival at the
+    leading probe once it is ramped in."""
+    x_lead = min(float(p["at"][0]) for p in case["probes"] if p["type"] == "pressure")
+    return impact_periods([common["rigid"], common["flexible"]], wave_from_case(case), x_lead)
 
 
 def impacts(series: np.ndarray, periods: list[tuple[float, float]], level: float) -> tuple[np.ndarray, np.ndarray]:
@@ -62,15 +76,10 @@ def main() -> int:
     parser.add_argument("--windows", help="T0:T1,T0:T1,...: one impact per window [s], instead of the wave periods")
     parser.add_argument("--smooth", type=float, default=0.005, help="running-mean window [s] (default 0.005)")
     args = parser.parse_args()
-    case = read_case(args.flexible)
-    wave = wave_from_case(case)
-    runs = {"rigid": read_probes(args.rigid), "flexible": read_probes(args.flexible)}
-    pressures, _ = probe_kinds(case, runs["flexible"])
-    x_lead = min(float(p["at"][0]) for p in pressures)
-    end = min(float(r[args.probe][-1, 0]) for r in runs.values())
-    common = {name: r[args.probe][r[args.probe][:, 0] <= end] for name, r in runs.items()}
+    case, common = read_pair(args.rigid, args.flexible, args.probe)
+    end = min(float(series[-1, 0]) for series in common.values())
     if args.windows is None:
-        periods = impact_periods([common["rigid"], common["flexible"]], wave, x_lead)
+        periods = wave_periods(case, common)
     else:
         periods = [tuple(float(v) for v in w.split(":")) for w in args.windows.split(",")]
         late = [w for w in periods if w[1] > end + 1e-9]
@@ -112,7 +121,7 @@ def main() -> int:
         ax.set_title(title, fontsize=9)
         ax.legend(fontsize=8, loc="upper left")
     axes[2].set_xlabel("t [s]")
-    start = max(float(r[args.probe][0, 0]) for r in runs.values())
+    start = max(float(series[0, 0]) for series in common.values())
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.set_xlim(start, end)  # the time both runs cover
