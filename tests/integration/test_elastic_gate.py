@@ -12,6 +12,7 @@ gate's added mass (structure-fem/CASE.md) the passes fail to converge on some ma
 
 from __future__ import annotations
 
+import sys
 import tomllib
 from pathlib import Path
 
@@ -20,17 +21,16 @@ import pytest
 
 from coupled_runs import ROOT, launch, open_recording, write_case
 
+sys.path.insert(0, str(ROOT / "docs" / "results"))
+from compare_tip import load_reference  # noqa: E402  (the figures' own reading)
+
 DATA = ROOT.parent / "shared" / "data" / "elastic_gate"
 TIMES = (0.02, 0.03)
 MARGIN = 0.25
 
 
 def reference_curves() -> dict[str, np.ndarray]:
-    curves = {}
-    for path in sorted(DATA.glob("*_x*")):
-        text = path.read_text().replace(",", " ")
-        curves[path.stem] = np.array([[float(v) for v in line.split()] for line in text.splitlines() if line.strip()])
-    return curves
+    return {path.stem: load_reference(str(path), False) for path in sorted(DATA.glob("*_x*"))}
 
 
 @pytest.fixture(scope="module")
