@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import sys
 import tomllib
-from pathlib import Path
 
 import numpy as np
 import pytest
