@@ -42,12 +42,12 @@ def tank_case(folder: Path, fluid: dict, end: float, ramp: float = 2.0) -> Path:
     return file
 
 
-def study(case: Path, output: Path, dt: str, end: float | None = None, timeout: float = 300):
+def study(case: Path, output: Path, dt: str, end: float | None = None, timeout: float = 300, threads: int = 1):
     cmd = [sys.executable, "-m", "mpsfem_launch", "study", "waves", "--cases", str(case), "--dt", dt,
            "--gauge", "gauge_1.0", "--pair", "gauge_1.0,gauge_1.3", "--output", str(output)]
     if end is not None:
         cmd += ["--end", str(end)]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
 
 
 def table_rows(output: Path) -> list[dict]:
@@ -109,7 +109,7 @@ def test_wave_study_reports_a_known_wave_and_resumes(tmp_path):
     assert float(rows["dt0.002"]["simulated_s"]) == pytest.approx(10.0, abs=2e-3)
     # The table still holds the run this invocation did not ask for, at the end it was run to.
     assert float(rows["adaptive"]["simulated_s"]) == pytest.approx(12.0, abs=2e-3)
-    longer = study(case, tmp_path / "study", "fixed", end=13.0)
+    longer = study(case, tmp_path / "study", "fixed", end=13.0, threads=2)
     assert longer.returncode == 0 and "running tiny_tank" in longer.stderr
     # ... and goes on from the last snapshot, its wall time counted over the span each invocation ran.
     folder = tmp_path / "study" / "tiny_tank-dt0.002"
@@ -121,6 +121,7 @@ def test_wave_study_reports_a_known_wave_and_resumes(tmp_path):
     row = next(r for r in table_rows(tmp_path / "study") if r["dt_setting"] == "dt0.002")
     wall = sum(t["wall_s"] for t in timing)
     assert float(row["wall_per_simulated_s"]) == pytest.approx(wall / 13.0, rel=1e-3)
+    assert [t["threads"] for t in timing] == [1, 2] and row["threads"] == "1+2"  # each piece's threads, told apart
     # An invocation stopped from outside (exit 130) is gone on with; one that failed by itself is final.
     (folder / "done.json").write_text(json.dumps({**json.loads((folder / "done.json").read_text()), "exit": 130, "end": 14.0}))
     interrupted = study(case, tmp_path / "study", "fixed", end=14.0)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import time
 import tomllib
 from pathlib import Path
@@ -100,6 +101,11 @@ def _last_snapshot_time(run: Path) -> float | None:
         return None
 
 
+def _fluid_threads() -> int:
+    """The OpenMP threads the fluid runs on: a wall time means little without them."""
+    return int(os.environ.get("OMP_NUM_THREADS") or os.cpu_count() or 1)
+
+
 def _run_one(case: dict, setting: str, end: float, folder: Path) -> dict:
     """Runs one setting into folder/run, or resumes it from its last snapshot where an earlier session was cut
     short. Each invocation's wall time and the simulated span it covered go into folder/timing.json, so the wall
@@ -134,11 +140,13 @@ def _run_one(case: dict, setting: str, end: float, folder: Path) -> dict:
         resume_from = _last_snapshot_time(run)
         started = time.monotonic()
         code = run_case(case_file, run, resume=resume_from is not None)
-        timing.append({"from_s": resume_from or 0.0, "to_s": max(_covered_end(run), 0.0), "wall_s": time.monotonic() - started})
+        timing.append({"from_s": resume_from or 0.0, "to_s": max(_covered_end(run), 0.0),
+                       "wall_s": time.monotonic() - started, "threads": _fluid_threads()})
         timing_file.write_text(json.dumps(timing) + "\n")
     summary = {"setting": label, "adaptive": adaptive, "dt": dt, "end": end, "exit": code,
                "wall_s": sum(t["wall_s"] for t in timing) if timing else float("nan"),
-               "timed_s": sum(t["to_s"] - t["from_s"] for t in timing), "resumed": len(timing) > 1}
+               "timed_s": sum(t["to_s"] - t["from_s"] for t in timing), "resumed": len(timing) > 1,
+               "threads": sorted({t.get("threads", 0) for t in timing})}
     done.write_text(json.dumps(summary) + "\n")
     return summary
 
@@ -204,7 +212,7 @@ def _row(folder: Path, gauge: str, pair: tuple[str, str], end: float | None = No
     case_end = float(end if end is not None else case["time"]["end"])
     row = {"case": folder.name.removesuffix(f"-{summary['setting']}"), "spacing_m": float(case["fluid"]["spacing"]),
            "dt_setting": summary["setting"], "adaptive": summary["adaptive"], "exit": summary["exit"],
-           "wall_s": summary["wall_s"]}
+           "wall_s": summary["wall_s"], "threads": _threads_label(summary.get("threads", [0]))}
     row.update(analyse_run(case, folder / "run", gauge, pair, t_max=case_end))
     row["target_height_m"] = float(case["wavemaker"]["height"]) if "wavemaker" in case else float("nan")
     timed = summary.get("timed_s", 0.0)
@@ -213,11 +221,17 @@ def _row(folder: Path, gauge: str, pair: tuple[str, str], end: float | None = No
     return row
 
 
+def _threads_label(counts: list[int]) -> str:
+    """'2', or '1+2' for a run whose pieces ran on different thread counts; '?' for a piece timed before the
+    study recorded them (0)."""
+    return "+".join("?" if n == 0 else str(n) for n in counts)
+
+
 def _fmt(v, spec: str) -> str:
     return "" if isinstance(v, float) and not math.isfinite(v) else format(v, spec)
 
 
-COLUMNS = ["case", "spacing_m", "dt_setting", "particles", "steps", "simulated_s", "wall_s", "wall_per_simulated_s",
+COLUMNS = ["case", "spacing_m", "dt_setting", "particles", "steps", "simulated_s", "wall_s", "threads", "wall_per_simulated_s",
            "height_m", "target_height_m", "height_error_pct", "phase_error_deg", "second_harmonic_m", "period_s",
            "reflection", "incident_height_m", "periods", "completed"]
 
@@ -233,13 +247,13 @@ def _table(rows: list[dict], gauge: str, pair: tuple[str, str]) -> str:
         f"separation (Goda & Suzuki 1976) from {pair[0]} and {pair[1]}.",
         "particles: fluid particles at t = 0. No filtering of the gauge records.",
         "",
-        "| case | spacing [m] | dt | particles | steps | wall s per simulated s | height [m] | error vs H [%] "
-        "| phase error [deg] | period [s] | reflection | periods | completed |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| case | spacing [m] | dt | particles | steps | threads | wall s per simulated s | height [m] "
+        "| error vs H [%] | phase error [deg] | period [s] | reflection | periods | completed |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['case']} | {r['spacing_m']:g} | {r['dt_setting']} | {r['particles']} | {r['steps']} "
+            f"| {r['case']} | {r['spacing_m']:g} | {r['dt_setting']} | {r['particles']} | {r['steps']} | {r['threads']} "
             f"| {_fmt(r['wall_per_simulated_s'], '.1f')} | {_fmt(r['height_m'], '.4f')} | {_fmt(r['height_error_pct'], '+.1f')} "
             f"| {_fmt(r['phase_error_deg'], '+.1f')} | {_fmt(r['period_s'], '.4f')} | {_fmt(r['reflection'], '.3f')} "
             f"| {r['periods']} | {'yes' if r['completed'] else 'no (exit ' + str(r['exit']) + ')'} |"
