@@ -340,9 +340,10 @@ def _plot(rows: list[dict], file: Path) -> None:
         if plotted:
             ax.set_xscale("log")
     if plotted:
-        axes[1].legend(fontsize=7)
+        # Beside the panels, not in one: a point can sit anywhere in them.
+        axes[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.tight_layout()
-    fig.savefig(file, dpi=120)
+    fig.savefig(file, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
