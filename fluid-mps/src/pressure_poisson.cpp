@@ -1,6 +1,7 @@
 #include "mpsfem/fluid/pressure_poisson.hpp"
 
 #include "mpsfem/fluid/kernel.hpp"
+#include "mpsfem/fluid/wall_condition.hpp"
 
 #include <algorithm>
 
@@ -8,12 +9,22 @@ namespace mpsfem::fluid {
 
 namespace {
 
-bool is_unknown(const Particles& p, int i) { return p.kind[i] != Kind::Dummy && !p.free_surface[i]; }
+bool is_unknown(const Particles& p, int i) { return !p.free_surface[i]; }
+
+// Whether the pair (i, j) is in the pressure stencils: fluid with fluid, fluid with the wet solid particles it
+// sees; never solid with solid, never a dry solid.
+bool in_stencil(const Particles& p, const std::vector<Vec2>& facing, int i, int j) {
+  const bool fluid_i = p.kind[i] == Kind::Fluid, fluid_j = p.kind[j] == Kind::Fluid;
+  if (fluid_i && fluid_j) return true;
+  if (!fluid_i && !fluid_j) return false;
+  const int solid = fluid_i ? j : i;
+  return !is_dry_wall(p.free_surface, solid) && sees(facing, p, fluid_i ? i : j, solid);
+}
 
 }  // namespace
 
 void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
-                               const std::vector<Vec2>& velocity_star, const std::vector<double>& number_density,
+                               const std::vector<Vec2>& facing, const std::vector<Vec2>& velocity_star,
                                const PoissonModel& model, double dt, PoissonSystem& system) {
   const int n = static_cast<int>(particles.size());
   system.unknown_of_particle.assign(particles.size(), -1);
@@ -30,9 +41,11 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
   std::vector<int> row_start(unknowns + 1, 0);
 #pragma omp parallel for schedule(static)
   for (int row = 0; row < unknowns; ++row) {
+    const int i = system.particle_of_unknown[row];
     int count = 1;  // the diagonal
-    neighbours.for_each(system.particle_of_unknown[row], model.re_laplacian,
-                        [&](int j, double) { count += unknown_of[j] >= 0; });
+    neighbours.for_each(i, model.re_laplacian, [&](int j, double r) {
+      count += r > 0.0 && unknown_of[j] >= 0 && in_stencil(particles, facing, i, j);
+    });
     row_start[row + 1] = count;
   }
   for (int row = 0; row < unknowns; ++row) row_start[row + 1] += row_start[row];
@@ -55,19 +68,22 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
 #pragma omp parallel for schedule(static)
   for (int row = 0; row < unknowns; ++row) {
     const int i = system.particle_of_unknown[row];
+    const bool solid = particles.kind[i] != Kind::Fluid;
+    const Vec2& ri = particles.position[i];
     // Neighbours come in increasing index, and unknowns are numbered in particle order, so the columns come
     // sorted as Eigen needs them: the diagonal goes in where the first neighbour beyond i would.
     int* column = a.innerIndexPtr();
     double* value = a.valuePtr();
     int k = row_start[row], diagonal_slot = -1;
-    double diagonal = diagonal_shift, dirichlet = 0.0;
+    double diagonal = diagonal_shift, known = 0.0;
     neighbours.for_each_in_index_order(i, model.re_laplacian, [&](int j, double r) {
-      // Dummies are never part of the Poisson stencil, nor are dry walls (particles.hpp).
-      if (particles.kind[j] == Kind::Dummy || is_dry_wall(particles.free_surface, j)) return;
+      if (r <= 0.0 || !in_stencil(particles, facing, i, j)) return;
       const double w = laplacian_scale * kernel_weight(r, model.re_laplacian);
       diagonal += w;
+      // The wall condition's hydrostatic step from the fluid particle j to the solid particle i.
+      if (solid) known += w * model.density * model.gravity.dot(ri - particles.position[j]);
       if (unknown_of[j] < 0) {
-        dirichlet += w * particles.pressure[j];  // the surface value assign_surface_pressure set
+        known += w * particles.pressure[j];  // the surface value assign_surface_pressure set
         return;
       }
       if (diagonal_slot < 0 && j > i) diagonal_slot = k++;
@@ -78,31 +94,25 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
     column[diagonal_slot] = row;
     value[diagonal_slot] = diagonal;
 
+    // The compressibility term is kappa rho/dt^2 (p^{k+1} - p^k): with p^k on the right-hand side it keeps the
+    // matrix SPD without biasing a steady pressure (a bare diagonal shift screens the pressure over a length
+    // dt / sqrt(kappa rho), 0.4 m for kappa = 1e-9 and dt = 4e-4 s: half the hydrostatic pressure was missing).
+    const double previous = diagonal_shift * std::max(particles.pressure[i], 0.0);
+    if (solid) {
+      system.rhs[row] = known + previous;
+      continue;
+    }
     double divergence = 0.0;
-    const Vec2& ri = particles.position[i];
     neighbours.for_each(i, model.re_divergence, [&](int j, double r) {
-      if (r <= 0.0) return;
+      if (r <= 0.0 || (particles.kind[j] != Kind::Fluid && !in_stencil(particles, facing, i, j))) return;
       Vec2 dv = velocity_star[j] - velocity_star[i];
       if (carried != 0.0) dv += carried * (particles.velocity[j] - particles.velocity[i]);
       divergence += dv.dot(particles.position[j] - ri) / (r * r) * kernel_weight(r, model.re_divergence);
     });
     divergence *= divergence_scale;
-    double compression = (number_density[i] - model.n0_number_density) / model.n0_number_density;
-    if (model.density_region == DensitySourceRegion::Compressed) {
-      compression = std::max(compression, 0.0);
-    } else if (model.density_region == DensitySourceRegion::Interior) {
-      bool near_surface = false;
-      neighbours.for_each(i, model.re_number_density, [&](int j, double) {
-        near_surface = near_surface || (particles.kind[j] != Kind::Dummy && particles.free_surface[j]);
-      });
-      if (near_surface) compression = 0.0;
-    }
+    const double compression = (particles.number_density[i] - model.n0_number_density) / model.n0_number_density;
     // Negated eq. 8 (the matrix holds -<lap>).
-    // The compressibility term is kappa rho/dt^2 (p^{k+1} - p^k): with p^k on the right-hand side it keeps the
-    // matrix SPD without biasing a steady pressure (a bare diagonal shift screens the pressure over a length
-    // dt / sqrt(kappa rho), 0.4 m for kappa = 1e-9 and dt = 4e-4 s: half the hydrostatic pressure was missing).
-    system.rhs[row] = -velocity_source * divergence + density_source * compression +
-                      diagonal_shift * std::max(particles.pressure[i], 0.0) + dirichlet;
+    system.rhs[row] = -velocity_source * divergence + density_source * compression + previous + known;
   }
 }
 

@@ -23,27 +23,6 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
   s.kinematic_viscosity = fluid.number_or("kinematic_viscosity", s.kinematic_viscosity, Bounds::non_negative());
   if (fluid.has("gravity")) s.gravity = point(fluid, "gravity");
   s.gamma = fluid.number_or("gamma", s.gamma, Bounds::between(0.0, 1.0));
-  {
-    const char* names[] = {"sum", "minimum", "difference"};
-    const std::string form =
-        fluid.text_or("pressure_gradient", names[static_cast<int>(s.gradient_form)], {"sum", "minimum", "difference"});
-    s.gradient_form = form == "sum" ? GradientForm::Sum : form == "minimum" ? GradientForm::Minimum : GradientForm::Difference;
-  }
-  {
-    const std::string correction = fluid.text_or("gradient_correction", "none", {"none", "surface", "all"});
-    s.gradient_correction = correction == "none"      ? GradientCorrection::None
-                            : correction == "surface" ? GradientCorrection::Surface
-                                                      : GradientCorrection::All;
-  }
-  s.predicted_density = fluid.text_or("density_source", "current", {"current", "predicted"}) == "predicted";
-  {
-    const char* names[] = {"all", "compressed", "interior"};
-    const std::string region = fluid.text_or("density_source_region", names[static_cast<int>(s.density_source_region)],
-                                             {"all", "compressed", "interior"});
-    s.density_source_region = region == "all" ? DensitySourceRegion::All
-                              : region == "compressed" ? DensitySourceRegion::Compressed
-                                                       : DensitySourceRegion::Interior;
-  }
   s.compressibility = fluid.number_or("compressibility", s.compressibility, Bounds::non_negative());
   s.surface_pressure_depth = fluid.number_or("surface_pressure_depth", s.surface_pressure_depth, Bounds::between(0.0, 2.0));
   s.output_every = static_cast<int>(fluid.integer_or("output_every", s.output_every, Bounds::at_least(1)));
@@ -77,7 +56,6 @@ void read_fluid(Section fluid, Scene& scene, bool read_time) {
     f.asymmetry = surface->number_or("asymmetry", f.asymmetry, Bounds::positive());
     f.density = surface->number_or("density", f.density, Bounds::between(0.0, 1.0));
     f.density_alone = surface->number_or("density_alone", f.density_alone, Bounds::between(0.0, f.density));
-    f.either = surface->text_or("combine", f.either ? "or" : "and", {"and", "or"}) == "or";
     f.void_asymmetry = surface->number_or("void_asymmetry", f.void_asymmetry, Bounds::between(0.0, 1.0));
     surface->finish();
   }

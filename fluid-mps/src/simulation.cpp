@@ -1,10 +1,10 @@
 #include "mpsfem/fluid/simulation.hpp"
 
-#include "mpsfem/fluid/dummy_pressure.hpp"
 #include "mpsfem/fluid/number_density.hpp"
 #include "mpsfem/fluid/pair_stabilization.hpp"
 #include "mpsfem/fluid/pressure_gradient.hpp"
 #include "mpsfem/fluid/viscosity.hpp"
+#include "mpsfem/fluid/wall_condition.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -67,13 +67,16 @@ void Simulation::assemble_pressure_system(double dt, StepReport& report) {
   report.ms_neighbours = watch.lap_ms();
 
   compute_number_density(particles_, neighbours_, radii_.number_density);
+  // A face particle's solid neighbours sum to the half lattice's asymmetry; a quarter of it is still a direction.
+  const double face_asymmetry = lattice_.surface_asymmetry * lattice_.n0_number_density / kDimensions;
+  mark_wall_condition(particles_, neighbours_, {radii_.number_density, radii_.laplacian, 0.25 * face_asymmetry},
+                      facing_);
   detect_free_surface(particles_, neighbours_,
                       {radii_.number_density, lattice_.n0_number_density, lattice_.surface_asymmetry,
                        settings_.free_surface, radii_.laplacian, lattice_.n0_laplacian,
                        lattice_.surface_asymmetry_laplacian});
-  assign_surface_pressure(particles_, neighbours_,
-                          {settings_.density * settings_.gravity.norm() * settings_.surface_pressure_depth * settings_.spacing,
-                           -settings_.gravity.normalized(), settings_.spacing});
+  assign_surface_pressure(particles_,
+                          settings_.density * settings_.gravity.norm() * settings_.surface_pressure_depth * settings_.spacing);
   intermediate_velocity(particles_, neighbours_,
                         {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, settings_.kinematic_viscosity,
                          settings_.gravity},
@@ -82,16 +85,10 @@ void Simulation::assemble_pressure_system(double dt, StepReport& report) {
                    {settings_.collision_distance * settings_.spacing, settings_.collision_restitution}, velocity_star_);
   report.ms_rest += watch.lap_ms();
 
-  if (settings_.predicted_density)
-    predicted_number_density(particles_, neighbours_, velocity_star_, dt, radii_.number_density, radii_.largest(),
-                             source_density_);
-  else
-    source_density_ = particles_.number_density;
-  assemble_pressure_poisson(particles_, neighbours_, velocity_star_, source_density_,
+  assemble_pressure_poisson(particles_, neighbours_, facing_, velocity_star_,
                             {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, radii_.divergence,
                              lattice_.n0_divergence, lattice_.n0_number_density, settings_.density, settings_.gamma,
-                             settings_.compressibility, settings_.density_source_region, radii_.number_density,
-                             settings_.time.dt},
+                             settings_.compressibility, settings_.gravity, settings_.time.dt},
                             dt, poisson_);
   const auto& unknowns = poisson_.particle_of_unknown;
   report.unknowns = static_cast<int>(unknowns.size());
@@ -115,7 +112,6 @@ StepReport Simulation::step(double dt) {
   check_pressure_residual(settings_.time, report.ppe.residual, report.ppe.iterations, solver_->name(), steps_, time_);
 
   for (int k = 0; k < report.unknowns; ++k) particles_.pressure[unknowns[k]] = pressure_unknowns_[k];
-  interpolate_dummy_pressure(particles_, neighbours_, {radii_.number_density, settings_.density, settings_.gravity});
   // Shifts come from this step's arrangement (the neighbour distances are those of r^n) and are added after the move.
   // Both they and the pair term act per nominal step ([time] dt), however an interval is cut into steps.
   const double nominal_dt = settings_.time.dt;
@@ -123,9 +119,7 @@ StepReport Simulation::step(double dt) {
                          radii_.laplacian};
   shifting.step_fraction = std::min(1.0, dt / nominal_dt);
   particle_shifts(particles_, neighbours_, shifting, shifts_);
-  correct_velocity(particles_, neighbours_,
-                   {radii_.gradient, lattice_.n0_gradient, settings_.density, settings_.gradient_form,
-                    settings_.gradient_correction},
+  correct_velocity(particles_, neighbours_, facing_, {radii_.gradient, lattice_.n0_gradient, settings_.density},
                    velocity_star_, dt);
   stabilize_pairs(particles_, neighbours_,
                   {settings_.pair_distance * settings_.spacing, settings_.pair_strength, radii_.number_density, nominal_dt},

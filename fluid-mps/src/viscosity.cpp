@@ -13,7 +13,9 @@ void intermediate_velocity(const Particles& particles, const NeighbourList& neig
   for (int i = 0; i < n; ++i) {
     const Vec2& vi = particles.velocity[i];
     if (particles.kind[i] != Kind::Fluid) {
-      velocity_star[i] = vi;
+      // A solid particle is a ghost of the fluid (wall_condition.hpp): its pressure gradient is rho g, which takes
+      // this back to its own velocity, so the divergence of V* sees only the fluid's motion relative to it.
+      velocity_star[i] = vi + dt * model.gravity;
       continue;
     }
     Vec2 sum = Vec2::Zero();

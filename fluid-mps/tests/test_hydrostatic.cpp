@@ -1,7 +1,5 @@
 // Water at rest in a tank: pressure against rho g depth, particles stay in, surface stays put,
-// volume (particle count, number density) is conserved. The tank runs the stabilised scheme of the wave and plate
-// cases (offset-free gradient, pair stabilisation, shifting) with the void check of the free-surface test; the
-// default p_min gradient is 57-76% off here (fluid-mps/CASE.md).
+// volume (particle count, number density) is conserved, with the one scheme of fluid-mps/METHOD.md.
 #include "mpsfem/fluid/scene.hpp"
 
 #include <gtest/gtest.h>
@@ -19,12 +17,6 @@ const char* kCase = R"(
 [fluid]
 solver = "mps"
 spacing = 0.01
-pressure_gradient = "difference"
-gradient_correction = "all"
-pair_distance = 0.9
-shifting = 0.01
-[fluid.free_surface]
-void_asymmetry = 0.2
 [fluid.ppe]
 solver = "cg-ic"   # the one this test's figures were measured with
 [tank]

@@ -61,18 +61,19 @@ TEST(Laplacian, QuadraticFieldIsExact) {
   EXPECT_NEAR(laplacian.y(), 0.0, 1e-9);
 }
 
-// <grad p> of eq. 3 (p_j + p_i form) is exact for linear fields on the full lattice.
+// <grad p> is exact for linear fields on the full lattice.
 TEST(Gradient, LinearFieldIsExact) {
   testing::Lattice lattice(kSpacing, 6, 2.1 * kSpacing, 4.0 * kSpacing);
   const LatticeConstants c = lattice_constants(kSpacing, Radii::in_spacings(kSpacing));
   Particles& p = lattice.particles;
-  const Vec2 slope{1200.0, -3400.0};  // Pa/m; offset keeps p > 0 so the clamp to 0 plays no part
+  const Vec2 slope{1200.0, -3400.0};  // Pa/m
   for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = 1000.0 + slope.dot(p.position[i]);
   const std::vector<Vec2> velocity_star(p.size(), Vec2::Zero());
   const int i = lattice.centre_index();
   const Vec2 before = p.position[i];
   const double dt = 1e-3, rho = 1000.0;
-  correct_velocity(p, lattice.neighbours, {2.1 * kSpacing, c.n0_gradient, rho}, velocity_star, dt);
+  const std::vector<Vec2> facing(p.size(), Vec2::Zero());
+  correct_velocity(p, lattice.neighbours, facing, {2.1 * kSpacing, c.n0_gradient, rho}, velocity_star, dt);
   move_fluid(p, dt);
   const Vec2 gradient = -p.velocity[i] * rho / dt;
   EXPECT_NEAR(gradient.x(), slope.x(), 1e-9 * slope.norm());

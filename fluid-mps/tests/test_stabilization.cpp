@@ -32,27 +32,24 @@ Vec2 gradient_at_centre(testing::Lattice& lattice, const PressureGradientModel& 
   Particles& p = lattice.particles;
   const std::vector<Vec2> velocity_star(p.size(), Vec2::Zero());
   const double dt = 1e-3;
-  correct_velocity(p, lattice.neighbours, model, velocity_star, dt);
+  const std::vector<Vec2> facing(p.size(), Vec2::Zero());
+  correct_velocity(p, lattice.neighbours, facing, model, velocity_star, dt);
   return -p.velocity[lattice.centre_index()] * model.density / dt;
 }
 
 // A hydrostatic-like linear pressure on a disordered arrangement: the corrected difference form gives the exact
-// gradient (so it pushes no particle sideways), and a constant added to every pressure changes nothing; the
-// Minimum form, which pushes with p_j - p_min, errs there by a sizeable fraction of the gradient.
+// gradient (so it pushes no particle sideways), and a constant added to every pressure changes nothing.
 TEST(DifferenceGradient, ExactForLinearPressureOnDisorderedParticles) {
   testing::Lattice lattice = disordered_lattice(7);
   const LatticeConstants c = lattice_constants(kSpacing, Radii::in_spacings(kSpacing));
   Particles& p = lattice.particles;
   const Vec2 slope{300.0, -9810.0};  // Pa/m
-  const PressureGradientModel difference{2.1 * kSpacing, c.n0_gradient, 1000.0, GradientForm::Difference,
-                                         GradientCorrection::All};
+  const PressureGradientModel difference{2.1 * kSpacing, c.n0_gradient, 1000.0};
   for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] = 5000.0 + slope.dot(p.position[i]);
   const Vec2 exact = gradient_at_centre(lattice, difference);
   EXPECT_NEAR((exact - slope).norm(), 0.0, 1e-9 * slope.norm());
   for (std::size_t i = 0; i < p.size(); ++i) p.pressure[i] += 20000.0;
   EXPECT_NEAR((gradient_at_centre(lattice, difference) - slope).norm(), 0.0, 1e-9 * slope.norm());
-  const Vec2 minimum = gradient_at_centre(lattice, {2.1 * kSpacing, c.n0_gradient, 1000.0, GradientForm::Minimum});
-  EXPECT_GT((minimum - slope).norm(), 0.05 * slope.norm());
 }
 
 // Two fluid particles closing in: after the stabilisation (strength 1) and the move they are exactly `distance`

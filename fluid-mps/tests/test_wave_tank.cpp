@@ -33,12 +33,6 @@ const char* kCase = R"(
 solver = "mps"
 spacing = 0.05
 adaptive_time_step = true
-pressure_gradient = "difference"
-gradient_correction = "all"
-pair_distance = 0.9
-shifting = 0.01
-[fluid.free_surface]
-void_asymmetry = 0.2
 [fluid.ppe]
 solver = "cg-ic"
 [tank]

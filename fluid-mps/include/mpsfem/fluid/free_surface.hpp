@@ -1,24 +1,21 @@
-// Free-surface detection: the neighbour-asymmetry vector F of paper eq. 9 combined with
-// the number density, and the Dirichlet pressure the surface particles then get.
+// Free-surface detection of the fluid particles: the neighbour-asymmetry vector F of paper eq. 9 combined with
+// the number density, and the Dirichlet pressure the surface particles then get. Solid particles are never on the
+// free surface (wall_condition.hpp gives them their pressure).
 #pragma once
 
 #include "mpsfem/fluid/cell_list.hpp"
 
 namespace mpsfem::fluid {
 
+// A fluid particle is on the surface when n < density_alone n0, or when n < beta n0 or |F| > alpha |F|0; a particle
+// that only its number density would mark (density_alone n0 <= n < beta n0, |F| <= alpha |F|0) only where F over the
+// Laplacian radius also exceeds void_asymmetry of its flat-surface value: a void within reach, not a sparse patch
+// inside the water (CASE.md, ninth pass).
 struct FreeSurfaceThresholds {
-  double asymmetry = 0.9;      // alpha: |F| > alpha |F|0 marks a surface particle ...
-  double density = 0.97;       // ... when also n < beta n0 (beta = density)
-  double density_alone = 0.8;  // n below this fraction of n0 is a surface particle whatever F says
-  // false: n < beta n0 AND |F| > alpha |F|0; true (default): n < beta n0 OR |F| > alpha |F|0. With AND, a surface
-  // particle pressed a little into the row below (n > density_alone n0, |F| < alpha |F|0) turns into an unknown whose
-  // low n gives it a suction of several kPa from the density source; OR keeps it on the surface (see CASE.md).
-  bool either = true;
-  // > 0: with `either`, a particle that only its number density would mark (density_alone n0 <= n < beta n0 and
-  // |F| <= alpha |F|0) is a surface particle only where F over the Laplacian radius also exceeds this fraction of
-  // its flat-surface value, i.e. where there is a void within reach, not just a sparse patch inside the water.
-  // 0 (default): the number density alone decides, as the paper's test does.
-  double void_asymmetry = 0.0;
+  double asymmetry = 0.9;      // alpha
+  double density = 0.97;       // beta
+  double density_alone = 0.8;
+  double void_asymmetry = 0.2;
 };
 
 struct FreeSurfaceModel {
@@ -31,24 +28,14 @@ struct FreeSurfaceModel {
   double asymmetry0_wide = 0.0;  // its |F|0
 };
 
-// Sets particles.free_surface for fluid and wall particles (never for dummies, which are
-// not unknowns). Needs particles.number_density of this step.
+// Sets particles.free_surface of the fluid particles (kOnSurface or 0). Needs particles.number_density of this step.
 void detect_free_surface(Particles& particles, const NeighbourList& neighbours, const FreeSurfaceModel& model);
 
 // The Dirichlet value of the pressure Poisson equation, written into particles.pressure of every free-surface
-// particle. The centre of a surface particle lies about half a spacing below the surface it stands for, so it gets
-// rho |g| depth (depth = 0 gives the paper's p = 0). That matters for stability, not just accuracy: with p = 0 the
-// surface particles push on nothing, so a surface particle sitting on the one beneath it has no sideways restoring
-// force and slides off (see CASE.md); with a positive surface pressure its surface neighbours hold it in place.
-// A wall particle on the surface gets the same value when water reaches its height (a fluid neighbour within
-// 1.5 spacings not lower than half a spacing beneath it) and 0 when it is dry wall above the water, which must not
-// push the water away from the wall. A wall particle with no fluid within 1.5 spacings at all is marked kDryWall
-// (p = 0, left out of the stencils; see particles.hpp), whatever its number density.
-struct SurfacePressureModel {
-  double pressure;  // rho |g| depth, Pa
-  Vec2 up;          // -g / |g|
-  double spacing;
-};
-void assign_surface_pressure(Particles& particles, const NeighbourList& neighbours, const SurfacePressureModel& model);
+// fluid particle. The centre of a surface particle lies about half a spacing below the surface it stands for, so it
+// gets rho |g| depth (depth = 0 gives the paper's p = 0). That matters for stability, not just accuracy: with p = 0
+// the surface particles push on nothing, so a surface particle sitting on the one beneath it has no sideways
+// restoring force and slides off (see CASE.md); with a positive surface pressure its surface neighbours hold it.
+void assign_surface_pressure(Particles& particles, double pressure);
 
 }  // namespace mpsfem::fluid

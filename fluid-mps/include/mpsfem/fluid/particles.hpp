@@ -10,18 +10,18 @@ namespace mpsfem::fluid {
 
 using Vec2 = Eigen::Vector2d;
 
-// Fluid particles move with the flow. Wall particles (one layer on every solid surface)
-// take part in the pressure Poisson equation; dummy particles (two layers behind the wall)
-// only complete the neighbourhoods of wall and fluid particles and get their pressure by
-// interpolation. Wall and dummy particles of a body carry its index in `body`.
+// Fluid particles move with the flow. Wall particles (one layer on every solid surface) and dummy particles (two
+// layers behind it) are the solid: both are ghosts of the fluid with a pressure from the wall condition
+// (wall_condition.hpp); the wall layer is the one whose pressure loads a body. Wall and dummy particles of a body
+// carry its index in `body`.
 enum class Kind : std::int8_t { Fluid = 0, Wall = 1, Dummy = 2 };
 
 const char* kind_name(Kind kind);
 
-// Values of Particles::free_surface. A dry wall particle (no fluid within 1.5 spacings) has p = 0 and takes no part
-// in the pressure Poisson stencil, the pressure gradient or the dummy interpolation: the dry side of a thin plate is
-// not a free surface, and seen as one (p = 0 a spacing behind the wet face) it pulled the wet face's pressure down
-// or, left an unknown, took the wet face's pressure and cancelled the load (see free_surface.hpp).
+// Values of Particles::free_surface. A dry solid particle (no fluid in front of it within the Laplacian radius,
+// wall_condition.hpp) has p = 0 and takes no part in the pressure Poisson stencil or the pressure gradient: the dry
+// side of a thin plate is not a free surface, and seen as one (p = 0 a spacing behind the wet face) it pulled the
+// wet face's pressure down or, left an unknown, took the wet face's pressure and cancelled the load.
 inline constexpr std::uint8_t kOnSurface = 1;
 inline constexpr std::uint8_t kDryWall = 2;
 inline bool is_dry_wall(const std::vector<std::uint8_t>& free_surface, int i) { return free_surface[i] == kDryWall; }

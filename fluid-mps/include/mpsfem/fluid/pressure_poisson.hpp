@@ -1,10 +1,13 @@
 // Assembly of the pressure Poisson equation, paper eq. 8, with the mixed source of
-// Tanaka & Masunaga / Lee et al.:
-//   <lap p>_i = (1 - gamma) rho/dt div V*_i - gamma rho/dt^2 (n_i - n0)/n0.
-// Unknowns are the fluid and wall particles that are not on the free surface. The
-// equation is negated so the matrix is symmetric positive definite: surface neighbours
-// (their pressure fixed beforehand, see assign_surface_pressure) only add to the diagonal and the right-hand side, and a small compressibility term kappa rho/dt^2 (p^{k+1} - p^k)
-// (diagonal shift plus p^k on the right-hand side) keeps a blob without any surface particle solvable.
+// Tanaka & Masunaga / Lee et al., at every fluid particle that is not on the free surface:
+//   <lap p>_i = (1 - gamma) rho/dt div V*_i - gamma rho/dt^2 (n_i - n0)/n0,
+// and, at every wet solid particle, the wall condition of wall_condition.hpp:
+//   sum_f L_sf (p_s - p_f) = rho sum_f L_sf g . (r_s - r_f).
+// The fluid rows' Laplacian reaches the solid particles they see with the same weights L, so the matrix is
+// symmetric; it is negated to be positive definite. Surface neighbours (their pressure fixed beforehand, see
+// assign_surface_pressure) only add to the diagonal and the right-hand side, and a small compressibility term
+// kappa rho/dt^2 (p^{k+1} - p^k) (diagonal shift plus p^k on the right-hand side) keeps a blob without any
+// surface particle solvable.
 #pragma once
 
 #include "mpsfem/fluid/cell_list.hpp"
@@ -14,10 +17,6 @@
 namespace mpsfem::fluid {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
-
-// Where the number-density source of eq. 8 acts (see CASE.md): everywhere (the paper); only where
-// n > n0 (it pushes, never pulls); only at unknowns with no free-surface particle within re of the number density.
-enum class DensitySourceRegion { All, Compressed, Interior };
 
 struct PoissonModel {
   double re_laplacian;
@@ -29,8 +28,7 @@ struct PoissonModel {
   double density;          // rho, kg/m^3
   double gamma;            // weight of the number-density source
   double compressibility;  // kappa, 1/Pa
-  DensitySourceRegion density_region = DensitySourceRegion::All;
-  double re_number_density = 0.0;  // for DensitySourceRegion::Interior
+  Vec2 gravity;            // m/s^2, for the wall condition
   // The step the source's error terms are measured against ([time] dt; 0: this step's dt). The velocity divergence
   // that earlier steps left (div V^n) and the number-density deviation are errors of the state, not of this step:
   // divided by a step cut shorter than the one before, they asked the pressure to remove them in that shorter
@@ -45,13 +43,13 @@ struct PoissonSystem {
   SparseMatrix matrix;               // symmetric positive definite, both triangles stored
   Eigen::VectorXd rhs;
   std::vector<int> particle_of_unknown;
-  std::vector<int> unknown_of_particle;  // -1 for Dirichlet (surface) and dummy particles
+  std::vector<int> unknown_of_particle;  // -1 for Dirichlet (surface) and dry solid particles
 };
 
-// Needs free_surface and the surface particles' pressure of this step; velocity_star from the explicit stage; number_density: the n of
-// the source term (n^k of the paper, or n* at the predicted positions), one per particle.
+// Needs free_surface (mark_wall_condition and detect_free_surface of this step), the surface particles' pressure,
+// the solids' facing directions, velocity_star from the explicit stage and the number density of this step.
 void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
-                               const std::vector<Vec2>& velocity_star, const std::vector<double>& number_density,
+                               const std::vector<Vec2>& facing, const std::vector<Vec2>& velocity_star,
                                const PoissonModel& model, double dt, PoissonSystem& system);
 
 }  // namespace mpsfem::fluid

@@ -1,6 +1,7 @@
 // One MPS time step (paper section 2.1) over a particle set:
-//   neighbours -> number density and free surface -> V* (viscosity, gravity, collisions)
-//   -> pressure Poisson equation -> dummy pressures -> pressure-gradient correction and move.
+//   neighbours -> number density, wall condition and free surface -> V* (viscosity, gravity, collisions)
+//   -> pressure Poisson equation (fluid and wet solid particles) -> pressure-gradient correction, pair
+//   stabilisation and move -> particle shifting.
 #pragma once
 
 #include "mpsfem/fluid/cell_list.hpp"
@@ -28,21 +29,16 @@ struct FluidSettings {
   // Radii in spacings, per model.
   double radius_number_density = 2.1, radius_gradient = 2.1, radius_divergence = 2.1, radius_laplacian = 4.0;
   double gamma = 0.01;
-  GradientForm gradient_form = GradientForm::Minimum;  // see CASE.md: the paper's Sum form is unstable here
-  GradientCorrection gradient_correction = GradientCorrection::None;  // see CASE.md
-  // n of the number-density source: false: n^k (paper eq. 8); true: n* at x* = x^k + dt V*.
-  bool predicted_density = false;
   double compressibility = 1e-12;  // 1/Pa
   // Free-surface particles sit about half a spacing below the surface they stand for: their Dirichlet pressure is
   // rho |g| (this depth); 0 gives the paper's p = 0 (see CASE.md: without it the surface row is laterally unstable).
   double surface_pressure_depth = 0.5;  // in spacings
-  DensitySourceRegion density_source_region = DensitySourceRegion::All;  // see CASE.md
   FreeSurfaceThresholds free_surface;
   double collision_distance = 0.5;  // in spacings; 0: no collision model (not in the paper; see CASE.md)
   double collision_restitution = 0.2;
-  double pair_distance = 0.0;  // in spacings; 0: no pair stabilisation (pair_stabilization.hpp)
+  double pair_distance = 0.9;  // in spacings; 0: no pair stabilisation (pair_stabilization.hpp)
   double pair_strength = 1.0;
-  double shifting = 0.0;  // coefficient A of particle shifting (particle_shifting.hpp); 0: off
+  double shifting = 0.01;  // coefficient A of particle shifting (particle_shifting.hpp); 0: off
   std::string ppe_solver = default_pressure_solver();  // see ppe_solvers.hpp and CASE.md
   double ppe_tolerance = 1e-6;  // relative residual; the pressure to 7e-9 of its converged value (CASE.md)
   int ppe_max_iterations = 2000;
@@ -137,7 +133,7 @@ class Simulation {
   PoissonSystem poisson_;
   std::vector<Vec2> velocity_star_;
   std::vector<Vec2> shifts_;
-  std::vector<double> source_density_;
+  std::vector<Vec2> facing_;  // of the solid particles, this step (wall_condition.hpp)
   Eigen::VectorXd pressure_unknowns_;
   std::vector<std::int64_t> unknown_ids_;
   double time_ = 0.0;

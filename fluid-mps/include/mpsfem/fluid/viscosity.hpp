@@ -14,8 +14,8 @@ struct ViscosityModel {
   Vec2 gravity;                // m/s^2
 };
 
-// velocity_star = v + dt (nu <lap v> + g) for fluid particles; other particles keep their
-// (prescribed) velocity. Every neighbour kind contributes its velocity (no-slip walls).
+// velocity_star = v + dt (nu <lap v> + g) for fluid particles, v + dt g for solid ones (their prescribed velocity
+// v, as ghosts of the fluid). Every neighbour kind contributes its velocity (no-slip walls).
 void intermediate_velocity(const Particles& particles, const NeighbourList& neighbours, const ViscosityModel& model,
                            double dt, std::vector<Vec2>& velocity_star);
 
