@@ -84,6 +84,10 @@ fluid_test(hydrostatic fluid ONE_PROCESS)
 # the raw pressure scatters by 90-280 Pa per step (5-80% of the mean) against the 5% asked (docs/notes/2026-12-24-wall-condition.md).
 fluid_test(wall_pressure fluid ONE_PROCESS)
 set_tests_properties(fluid.wall_pressure PROPERTIES WILL_FAIL TRUE)
+# The still tank's level after 5 s: issue 29's seventh criterion, its hydrostatic part (default suite; 36 s). An
+# expected failure: the level rises 3.8 mm against the 1 mm asked (docs/notes/2026-12-24-wall-condition.md).
+fluid_test(volume fluid ONE_PROCESS)
+set_tests_properties(fluid.volume PROPERTIES WILL_FAIL TRUE)
 
 # The executable's outputs, restart and protocol participant, as a library its tests link too.
 add_library(mpsfem_fluid_app app/fluid_output.cpp app/coupled_fluid.cpp app/restart.cpp)
@@ -97,7 +101,7 @@ target_link_libraries(mpsfem-fluid PRIVATE mpsfem_fluid_app CLI11::CLI11)
 # Dam break (Martin & Moyce 1952) with a = 20 spacings: surge front, column height, volume.
 # About 20 s of CPU. Labelled validation while the front and column height are outside 5% (see CASE.md).
 fluid_test(dambreak validation ONE_PROCESS)
-target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${CMAKE_SOURCE_DIR}/../shared/data/dambreak")
+target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${CMAKE_SOURCE_DIR}/cases/reference/dambreak")
 
 # Benchmark (`./mpsfem bench fluid`): ms per step by phase on still-water tanks of 20k-160k particles,
 # 1 and 2 threads, and the PPE solvers on one system. Prints figures only; not a test.
@@ -106,7 +110,7 @@ target_link_libraries(mpsfem-fluid-bench PRIVATE mpsfem_fluid fmt::fmt)
 
 # Piston wavemaker theory against ../shared/data/wavemaker (default suite).
 fluid_test(wave_theory fluid)
-target_compile_definitions(test_fluid_wave_theory PRIVATE MPSFEM_WAVEMAKER_DATA="${CMAKE_SOURCE_DIR}/../shared/data/wavemaker")
+target_compile_definitions(test_fluid_wave_theory PRIVATE MPSFEM_WAVEMAKER_DATA="${CMAKE_SOURCE_DIR}/cases/reference/wavemaker")
 
 # Piston paddle motion, the paddle's bottom corner and the sponge layer (default suite, well under a second).
 fluid_test(wavemaker fluid)

@@ -1,8 +1,8 @@
 // Dam break of Martin & Moyce (1952): column a = 2.25 in = 0.05715 m wide, 2a high (n^2 = 2), in a
 // tank 8a long. Reference data (experiment, Table 2 and Table 6 as transcribed in TormodLandet/Ocellaris
 // scripts/plot_dam_break.py @44fd559f):
-//   ../shared/data/dambreak/ocellaris_mm_table2_surge_front.txt   T = t sqrt(2g/a)  vs Z = x_front / a
-//   ../shared/data/dambreak/ocellaris_mm_table6_column_height.txt tau = t sqrt(g/a) vs H = h / (2a)
+//   cases/reference/dambreak/ocellaris_mm_table2_surge_front.txt   T = t sqrt(2g/a)  vs Z = x_front / a
+//   cases/reference/dambreak/ocellaris_mm_table6_column_height.txt tau = t sqrt(g/a) vs H = h / (2a)
 // The simulation is interpolated linearly in time at the data's T and tau.
 // Surge front: right edge (centre + l0/2) of the rightmost fluid particle whose centre lies within
 // one spacing of the floor (y < l0), as the front probe measures it. Column height: top edge of the
@@ -16,21 +16,25 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #ifndef MPSFEM_DAMBREAK_DATA
-#define MPSFEM_DAMBREAK_DATA "../shared/data/dambreak"
+#define MPSFEM_DAMBREAK_DATA "cases/reference/dambreak"
 #endif
 
 namespace mpsfem::fluid {
 namespace {
 
-constexpr double kA = 0.05715, kG = 9.81, kSpacing = kA / 20.0, kEnd = 0.24;
+constexpr double kA = 0.05715, kG = 9.81, kEnd = 0.24;
 
 std::vector<std::pair<double, double>> read_table(const std::string& name) {
-  std::ifstream in(std::string(MPSFEM_DAMBREAK_DATA) + "/" + name);
+  const std::string path = std::string(MPSFEM_DAMBREAK_DATA) + "/" + name;
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read the reference table " + path);
   std::vector<std::pair<double, double>> rows;
   std::string line;
   while (std::getline(in, line)) {
@@ -39,6 +43,7 @@ std::vector<std::pair<double, double>> read_table(const std::string& name) {
     double x, y;
     if (s >> x >> y) rows.emplace_back(x, y);
   }
+  if (rows.empty()) throw std::runtime_error("the reference table " + path + " has no rows");
   return rows;
 }
 
@@ -48,9 +53,13 @@ struct DamBreakRun {
   double density_drift = 0.0;
 };
 
-const DamBreakRun& run() {
-  static const DamBreakRun result = [] {
-    DamBreakRun r;
+// One run per resolution (a / spacing), shared by the checks.
+const DamBreakRun& run(int per_a) {
+  static std::map<int, DamBreakRun> runs;
+  if (auto found = runs.find(per_a); found != runs.end()) return found->second;
+  const double kSpacing = kA / per_a;
+  DamBreakRun& r = runs[per_a];
+  {
     const std::string text = "[fluid]\nsolver = \"mps\"\nspacing = " + std::to_string(kSpacing) +
                              "\nadaptive_time_step = true\n[tank]\nwidth = " + std::to_string(8 * kA) +
                              "\nheight = " + std::to_string(3 * kA) + "\n[[water.blocks]]\nx = [0.0, " +
@@ -80,9 +89,8 @@ const DamBreakRun& run() {
         r.density_drift = std::max(r.density_drift, std::abs(n_sum / n_count / sim.lattice().n0_number_density - 1.0));
     }
     r.fluid_end = sim.particles().count(Kind::Fluid);
-    return r;
-  }();
-  return result;
+  }
+  return r;
 }
 
 double at(const std::vector<double>& t, const std::vector<double>& v, double when) {
@@ -91,43 +99,57 @@ double at(const std::vector<double>& t, const std::vector<double>& v, double whe
   return v.back();
 }
 
-TEST(DamBreak, SurgeFrontWithin5PercentUpToT2_5) {
-  const DamBreakRun& r = run();
+class DamBreak : public ::testing::TestWithParam<int> {};
+
+// Issue 29, criterion 4: the front within 10% of Table 2 up to T = 2.5, the residual column within 5% of Table 6 up
+// to tau = 2.5, at a/20 and a/40.
+TEST_P(DamBreak, Issue29SurgeFrontWithin10PercentUpToT2_5) {
+  const DamBreakRun& r = run(GetParam());
   double worst = 0.0;
+  int compared = 0;
   for (const auto& [big_t, z] : read_table("ocellaris_mm_table2_surge_front.txt")) {
     if (big_t > 2.5) continue;
     const double t = big_t / std::sqrt(2.0 * kG / kA);
     const double simulated = at(r.time, r.front, t) / kA;
     const double error = std::abs(simulated / z - 1.0);
     worst = std::max(worst, error);
-    std::printf("dambreak front: T = %.2f  Z = %.3f (experiment %.2f)  error %.3f\n", big_t, simulated, z, error);
-    EXPECT_LT(error, 0.05) << "T = " << big_t;
+    std::printf("dambreak a/%d front: T = %.2f  Z = %.3f (experiment %.2f)  error %.3f\n", GetParam(), big_t, simulated,
+                z, error);
+    EXPECT_LT(error, 0.10) << "T = " << big_t;
+    ++compared;
   }
+  EXPECT_GE(compared, 5);
   RecordProperty("worst_front_error", std::to_string(worst));
 }
 
-TEST(DamBreak, ColumnHeightWithin5Percent) {
-  const DamBreakRun& r = run();
-  const double tau_end = kEnd * std::sqrt(kG / kA);
+TEST_P(DamBreak, Issue29ColumnHeightWithin5PercentUpToTau2_5) {
+  const DamBreakRun& r = run(GetParam());
   double worst = 0.0;
+  int compared = 0;
   for (const auto& [tau, h] : read_table("ocellaris_mm_table6_column_height.txt")) {
-    if (tau > tau_end) continue;
+    if (tau > 2.5) continue;
     const double simulated = at(r.time, r.height, tau / std::sqrt(kG / kA)) / (2.0 * kA);
     const double error = std::abs(simulated / h - 1.0);
     worst = std::max(worst, error);
-    std::printf("dambreak column: tau = %.2f  H = %.3f (experiment %.2f)  error %.3f\n", tau, simulated, h, error);
+    std::printf("dambreak a/%d column: tau = %.2f  H = %.3f (experiment %.2f)  error %.3f\n", GetParam(), tau,
+                simulated, h, error);
     EXPECT_LT(error, 0.05) << "tau = " << tau;
+    ++compared;
   }
+  EXPECT_GE(compared, 5);
   RecordProperty("worst_height_error", std::to_string(worst));
 }
 
-TEST(DamBreak, VolumeConserved) {
-  const DamBreakRun& r = run();
-  std::printf("dambreak: fluid particles %zu -> %zu, largest drift of mean interior n/n0 %.4f (tolerance 0.01)\n",
-              r.fluid_start, r.fluid_end, r.density_drift);
+TEST_P(DamBreak, VolumeConserved) {
+  const DamBreakRun& r = run(GetParam());
+  std::printf("dambreak a/%d: fluid particles %zu -> %zu, largest drift of mean interior n/n0 %.4f (tolerance 0.01)\n",
+              GetParam(), r.fluid_start, r.fluid_end, r.density_drift);
   EXPECT_EQ(r.fluid_end, r.fluid_start);
   EXPECT_LT(r.density_drift, 0.01);
 }
+
+INSTANTIATE_TEST_SUITE_P(Resolutions, DamBreak, ::testing::Values(20, 40),
+                         [](const ::testing::TestParamInfo<int>& info) { return "a_over_" + std::to_string(info.param); });
 
 }  // namespace
 }  // namespace mpsfem::fluid

@@ -1,5 +1,5 @@
 // Piston wavemaker theory against the reference values in
-// ../shared/data/wavemaker/wavemaker_reference_values.txt (closed-form Biesel transfer function,
+// cases/reference/wavemaker/wavemaker_reference_values.txt (closed-form Biesel transfer function,
 // Madsen 1971 second-order stroke correction and Stokes second-order elevation, evaluated
 // independently for five (T, d, H)). The table gives 5-6 significant digits.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 """Benchmark 2, short: the first 0.03 s of the dam break through the elastic gate (cases/elastic_gate.toml,
 implicit coupling, k = 10). In that time the gate starts to open under the water's weight; its tip's horizontal
-displacement must lie within the spread of the experiment and the two codes of ../shared/data/elastic_gate/
+displacement must lie within the spread of the experiment and the two codes of cases/reference/elastic_gate/
 (Antoci et al. 2007; Khayyer et al. 2018; Yang et al. 2012), widened by 25%.
 
 Measured: 3.98 mm at 0.02 s and 8.80 mm at 0.03 s (the references: 2.6-3.9 mm and 6.6-8.6 mm), the same to 0.01 mm
@@ -23,7 +23,7 @@ from coupled_runs import ROOT, launch, open_recording, write_case
 sys.path.insert(0, str(ROOT / "docs" / "results"))
 from compare_tip import load_reference  # noqa: E402  (the figures' own reading)
 
-DATA = ROOT.parent / "shared" / "data" / "elastic_gate"
+DATA = ROOT / "cases" / "reference" / "elastic_gate"
 TIMES = (0.02, 0.03)
 MARGIN = 0.25
 
@@ -35,7 +35,7 @@ def reference_curves() -> dict[str, np.ndarray]:
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     if not DATA.exists():
-        pytest.skip(f"reference data not found: {DATA}")
+        pytest.fail(f"reference data not found: {DATA}")
     with open(ROOT / "cases" / "elastic_gate.toml", "rb") as f:
         case = tomllib.load(f)
     case["time"]["end"] = max(TIMES)

@@ -1,6 +1,6 @@
 """Benchmarks 2 and 3 in full (validation suite: `./mpsfem validate`): the coupled dam breaks through the elastic
-gate (cases/elastic_gate.toml, 0-0.4 s; Antoci et al. 2007 and two codes, ../shared/data/elastic_gate/) and on the
-elastic obstacle (cases/elastic_obstacle.toml, 0-0.7 s; four codes, ../shared/data/elastic_obstacle/), each run as
+gate (cases/elastic_gate.toml, 0-0.4 s; Antoci et al. 2007 and two codes, cases/reference/elastic_gate/) and on the
+elastic obstacle (cases/elastic_obstacle.toml, 0-0.7 s; four codes, cases/reference/elastic_obstacle/), each run as
 the case file says. The tip's peak horizontal displacement must lie within the references' spread of peaks widened
 by 25%, and its time within the spread of their peak times widened by 0.03 s: the figures and the commands of
 docs/results (compare_tip.py, whose functions this uses).
@@ -24,7 +24,7 @@ from coupled_runs import ROOT, launch
 sys.path.insert(0, str(ROOT / "docs" / "results"))
 from compare_tip import load_reference, peak, tip_history  # noqa: E402  (the figures' own reading)
 
-DATA = ROOT.parent / "shared" / "data"
+DATA = ROOT / "cases" / "reference"
 PEAK_MARGIN = 0.25  # of the references' smallest and largest peak
 TIME_MARGIN = 0.03  # s, around their earliest and latest peak time
 
@@ -32,7 +32,7 @@ TIME_MARGIN = 0.03  # s, around their earliest and latest peak time
 def check_peak(run, references: str) -> None:
     files = sorted(glob.glob(str(DATA / references)))
     if not files:
-        pytest.skip(f"reference data not found: {DATA / references}")
+        pytest.fail(f"reference data not found: {DATA / references}")
     when, value = peak(tip_history(run, 0, 0))
     theirs = np.array([peak(load_reference(path, False)) for path in files])
     low, high = (1 - PEAK_MARGIN) * theirs[:, 1].min(), (1 + PEAK_MARGIN) * theirs[:, 1].max()

@@ -1,0 +1,65 @@
+"""The elastic obstacle's top against the four reference codes (issue 29, criterion 6).
+
+    .venv/bin/python docs/results/elastic_obstacle/make_tip.py RUN [--out docs/results/elastic_obstacle]
+
+RUN: the output folder of `./mpsfem run cases/elastic_obstacle.toml`. Writes tip.csv (t,x,y: s and m of the
+displacement of the plate's free end, the beam's end node, every structure step), tip.png (x with the four codes)
+and prints the peak of x and its time against the codes' peaks and their mean.
+"""
+import argparse
+import pathlib
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+HERE = pathlib.Path(__file__).resolve().parent
+REFERENCE = HERE.parents[2] / "cases" / "reference" / "elastic_obstacle"
+PREFIX = "sun_2019_dam_breaking_flow_impacting_an_elastic_plate_x_displacement_"
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("run", type=pathlib.Path)
+    parser.add_argument("--out", type=pathlib.Path, default=HERE)
+    args = parser.parse_args()
+    with h5py.File(args.run / "interface.h5", "r") as f:
+        displacement = f["structure/result/displacement"][()]
+        t = f["structure/result/tick"][()] * 1e-9
+        node_body = f["structure/nodes/body"][()]
+    free_end = np.flatnonzero(node_body == 0)[-1]
+    x, y = displacement[:, free_end, 0], displacement[:, free_end, 1]
+    args.out.mkdir(parents=True, exist_ok=True)
+    np.savetxt(args.out / "tip.csv", np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    peaks = []
+    paths = sorted(REFERENCE.glob(PREFIX + "*.csv"))
+    if len(paths) != 4:
+        raise SystemExit(f"{REFERENCE}: expected the four codes' curves, found {len(paths)}")
+    for path in paths:
+        rows = np.loadtxt(path, delimiter=",")
+        if rows.size == 0:
+            raise SystemExit(f"{path}: no rows")
+        k = int(np.argmax(rows[:, 1]))
+        peaks.append(rows[k, 1])
+        name = path.stem[len(PREFIX):]
+        print(f"{name}: peak {rows[k, 1] * 1e3:.1f} mm at {rows[k, 0]:.3f} s")
+        ax.plot(rows[:, 0], rows[:, 1] * 1e3, lw=1, label=name)
+    ax.plot(t, x * 1e3, "k", lw=1.2, label="mpsfem")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("top x [mm]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(args.out / "tip.png", dpi=120)
+    k = int(np.argmax(x))
+    mean = float(np.mean(peaks))
+    print(f"mpsfem: peak {x[k] * 1e3:.1f} mm at {t[k]:.3f} s, reached {t[-1]:.3f} s; the codes' mean peak "
+          f"{mean * 1e3:.1f} mm (asked: within 10%, at 0.20-0.28 s): {x[k] / mean - 1:+.1%}")
+
+
+if __name__ == "__main__":
+    main()
