@@ -5,10 +5,11 @@ the case file says. The tip's peak horizontal displacement must lie within the r
 by 25%, and its time within the spread of their peak times widened by 0.03 s: the figures and the commands of
 docs/results (compare_tip.py, whose functions this uses).
 
-Measured 2026-12-22: the gate peaks at 34.3 mm at 0.105 s (references 39.3-50.1 mm at 0.115-0.164 s): passes
-(about 8 min on 1 thread). The obstacle peaks at 30.0 mm at 0.240 s (the codes 45.0-48.3 mm at 0.217-0.260 s;
-docs/results: 15.6-32.2 mm in nine runs): its time passes and its peak fails, the open problem of the fluid's load on
-a body face in fast flow (fluid-mps/CASE.md, "The elastic obstacle's load"); about 2 min.
+Issue 29's criteria 5 and 6 on the same runs: the gate inside the three references' band widened by 5 mm over
+0-0.4 s with its peak in 39-50 mm; the obstacle's peak within 10% of the four codes' mean at 0.20-0.28 s.
+
+Measured 2026-12-24 (one scheme, wall condition): the gate peaks at 35.7 mm at 0.108 s and stays in the band; the
+obstacle peaks at 39.1 mm at 0.228 s (-15.9% of the codes' mean 46.5 mm); about 8 min each on 1 thread.
 """
 
 from __future__ import annotations
@@ -43,13 +44,67 @@ def check_peak(run, references: str) -> None:
     assert low <= value <= high, report
 
 
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """One run of each case, as its file says, shared by the checks (launched when a check first asks for it)."""
+    done = {}
+
+    def run(case: str):
+        if case not in done:
+            out = tmp_path_factory.mktemp(case) / "run"
+            result = launch(ROOT / "cases" / f"{case}.toml", out, timeout=5400)
+            assert result.returncode == 0, result.stderr
+            done[case] = out
+        return done[case]
+
+    return run
+
+
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
 @pytest.mark.parametrize("case, references", [
     ("elastic_gate", "elastic_gate/*_x*"),
     ("elastic_obstacle", "elastic_obstacle/*.csv"),
 ])
-def test_the_tip_peaks_with_the_references(tmp_path, case, references):
-    result = launch(ROOT / "cases" / f"{case}.toml", tmp_path / "run", timeout=5400)
-    assert result.returncode == 0, result.stderr
-    check_peak(tmp_path / "run", references)
+def test_the_tip_peaks_with_the_references(runs, case, references):
+    check_peak(runs(case), references)
+
+
+def gate_band(t):
+    """The lowest and highest of the three references' x at t (a curve that ends early held at its last value)."""
+    files = sorted(glob.glob(str(DATA / "elastic_gate" / "*_x*")))
+    if len(files) != 3:
+        pytest.fail(f"expected three reference curves in {DATA / 'elastic_gate'}, found {len(files)}")
+    curves = [load_reference(path, path.endswith(".txt")) for path in files]
+    values = np.array([np.interp(t, c[:, 0], c[:, 1]) for c in curves])
+    return values.min(axis=0), values.max(axis=0)
+
+
+@pytest.mark.validation
+@pytest.mark.timeout(5400)
+@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the gate peaks at 35.7 mm at 0.108 s (39-50 mm asked); "
+                   "it stays inside the band", strict=False)
+def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs):
+    rows = tip_history(runs("elastic_gate"), 0, 0)
+    inside = rows[:, 0] <= 0.4
+    t, x = rows[inside, 0], rows[inside, 1]
+    assert len(t) > 700, f"{len(t)} structure steps over 0-0.4 s"
+    low, high = gate_band(t)
+    outside = np.maximum(low - 0.005 - x, x - high - 0.005)
+    worst = int(np.argmax(outside))
+    assert outside[worst] <= 0.0, f"x = {x[worst] * 1e3:.1f} mm at {t[worst]:.3f} s, band + 5 mm " \
+        f"{(low[worst] - 0.005) * 1e3:.1f}-{(high[worst] + 0.005) * 1e3:.1f} mm"
+    assert 0.039 <= x.max() <= 0.050, f"peak {x.max() * 1e3:.1f} mm"
+
+
+@pytest.mark.validation
+@pytest.mark.timeout(5400)
+@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 39.1 mm at 0.228 s, -15.9% of the "
+                   "codes' mean 46.5 mm (10% asked)", strict=False)
+def test_issue29_obstacle_peaks_within_10_percent_of_the_codes_mean(runs):
+    files = sorted(glob.glob(str(DATA / "elastic_obstacle" / "*.csv")))
+    assert len(files) == 4, f"expected the four codes' curves, found {len(files)}"
+    mean = np.mean([peak(load_reference(path, False))[1] for path in files])
+    when, value = peak(tip_history(runs("elastic_obstacle"), 0, 0))
+    assert 0.20 <= when <= 0.28, f"peak at {when:.3f} s"
+    assert abs(value / mean - 1) <= 0.10, f"peak {value * 1e3:.1f} mm against the codes' mean {mean * 1e3:.1f} mm"
