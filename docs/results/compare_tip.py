@@ -38,6 +38,15 @@ def tip_history(run: Path, component: int, body: int) -> np.ndarray:
     return np.column_stack([tick * 1e-9, displacement[:, last_node, component]])
 
 
+def write_tip_csv(run: Path, out: Path, body: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """out/tip.csv (header t,x,y: s and m of the body's free-end displacement, every structure step); returns them."""
+    t, x = tip_history(run, 0, body).T
+    y = tip_history(run, 1, body)[:, 1]
+    out.mkdir(parents=True, exist_ok=True)
+    np.savetxt(out / "tip.csv", np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
+    return t, x, y
+
+
 def peak(rows: np.ndarray) -> tuple[float, float]:
     """(t, value) of the largest |value| of a curve."""
     k = int(np.argmax(np.abs(rows[:, 1])))

@@ -9,8 +9,8 @@ early held at its last value).
 """
 import argparse
 import pathlib
+import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -18,6 +18,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+from compare_tip import write_tip_csv  # noqa: E402  (the free end as every figure reads it)
+
 REFERENCE = HERE.parents[2] / "cases" / "reference" / "elastic_gate"
 CODES = {
     "Antoci et al. 2007 (SPH)": ("Antoci_{}.txt", True),
@@ -41,14 +44,7 @@ def main():
     parser.add_argument("run", type=pathlib.Path)
     parser.add_argument("--out", type=pathlib.Path, default=HERE)
     args = parser.parse_args()
-    with h5py.File(args.run / "interface.h5", "r") as f:
-        displacement = f["structure/result/displacement"][()]
-        t = f["structure/result/tick"][()] * 1e-9
-        node_body = f["structure/nodes/body"][()]
-    free_end = np.flatnonzero(node_body == 0)[-1]
-    x, y = displacement[:, free_end, 0], displacement[:, free_end, 1]
-    args.out.mkdir(parents=True, exist_ok=True)
-    np.savetxt(args.out / "tip.csv", np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
+    t, x, y = write_tip_csv(args.run, args.out)
     fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     band_lo, band_hi = np.full_like(t, np.inf), np.full_like(t, -np.inf)
     for name, (pattern, offset) in CODES.items():

@@ -8,8 +8,8 @@ and prints the peak of x and its time against the codes' peaks and their mean.
 """
 import argparse
 import pathlib
+import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,6 +17,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+from compare_tip import write_tip_csv  # noqa: E402  (the free end as every figure reads it)
+
 REFERENCE = HERE.parents[2] / "cases" / "reference" / "elastic_obstacle"
 PREFIX = "sun_2019_dam_breaking_flow_impacting_an_elastic_plate_x_displacement_"
 
@@ -26,14 +29,7 @@ def main():
     parser.add_argument("run", type=pathlib.Path)
     parser.add_argument("--out", type=pathlib.Path, default=HERE)
     args = parser.parse_args()
-    with h5py.File(args.run / "interface.h5", "r") as f:
-        displacement = f["structure/result/displacement"][()]
-        t = f["structure/result/tick"][()] * 1e-9
-        node_body = f["structure/nodes/body"][()]
-    free_end = np.flatnonzero(node_body == 0)[-1]
-    x, y = displacement[:, free_end, 0], displacement[:, free_end, 1]
-    args.out.mkdir(parents=True, exist_ok=True)
-    np.savetxt(args.out / "tip.csv", np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
+    t, x, y = write_tip_csv(args.run, args.out)
     fig, ax = plt.subplots(figsize=(7, 4))
     peaks = []
     paths = sorted(REFERENCE.glob(PREFIX + "*.csv"))
