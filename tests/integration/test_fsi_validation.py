@@ -15,12 +15,15 @@ obstacle peaks at 39.1 mm at 0.228 s (-15.9% of the codes' mean 46.5 mm); about 
 from __future__ import annotations
 
 import glob
+import os
+import subprocess
 import sys
+import tomllib
 
 import numpy as np
 import pytest
 
-from coupled_runs import ROOT, launch
+from coupled_runs import ROOT, launch, write_case
 
 sys.path.insert(0, str(ROOT / "docs" / "results"))
 from compare_tip import load_reference, peak, tip_history  # noqa: E402  (the figures' own reading)
@@ -108,3 +111,40 @@ def test_issue29_obstacle_peaks_within_10_percent_of_the_codes_mean(runs):
     when, value = peak(tip_history(runs("elastic_obstacle"), 0, 0))
     assert 0.20 <= when <= 0.28, f"peak at {when:.3f} s"
     assert abs(value / mean - 1) <= 0.10, f"peak {value * 1e3:.1f} mm against the codes' mean {mean * 1e3:.1f} mm"
+
+
+def obstacle_variant(tmp_path, name: str, overrides: dict, threads: int = 1) -> float:
+    """The obstacle's tip peak [m] of a run of its case with `overrides` ({"section.key": value}) on `threads` threads."""
+    with open(ROOT / "cases" / "elastic_obstacle.toml", "rb") as f:
+        case = tomllib.load(f)
+    for dotted, value in overrides.items():
+        *sections, key = dotted.split(".")
+        target = case
+        for part in sections:
+            target = target.setdefault(part, {})
+        target[key] = value
+    out = tmp_path / name
+    result = subprocess.run([sys.executable, "-m", "mpsfem_launch", "run", str(write_case(tmp_path / f"{name}.toml", case)),
+                             "--output", str(out)], capture_output=True, text=True, timeout=5400,
+                            env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
+    assert result.returncode == 0, result.stderr
+    return peak(tip_history(out, 0, 0))[1]
+
+
+@pytest.mark.validation
+@pytest.mark.timeout(4 * 5400)
+def test_issue29_obstacle_peak_is_robust_within_5_percent(runs, tmp_path):
+    """Criterion 6's robustness: runs that differ only in the PPE tolerance (1e-6, 1e-8), the structure's tolerance
+    (1e-8, 1e-10) or the thread count (1, 2) peak within 5% of each other. Measured 2026-12-24: 39.1, 39.1, 38.3
+    and 38.7 mm (2.1%), about 8 min each on a free core. The criterion's other structure solver is not in the box
+    yet (issue 32)."""
+    peaks = {
+        "as the case says": peak(tip_history(runs("elastic_obstacle"), 0, 0))[1],
+        "PPE tolerance 1e-8": obstacle_variant(tmp_path, "ppe", {"fluid.ppe.tolerance": 1e-8}),
+        "structure tolerance 1e-10": obstacle_variant(tmp_path, "structure", {"structure.tolerance": 1e-10}),
+        "2 threads": obstacle_variant(tmp_path, "threads", {}, threads=2),
+    }
+    values = np.array(list(peaks.values()))
+    spread = values.max() / values.min() - 1
+    assert len(values) == 4
+    assert spread <= 0.05, f"peaks {({k: round(v * 1e3, 2) for k, v in peaks.items()})} mm: spread {spread:.1%}"
