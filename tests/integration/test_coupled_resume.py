@@ -95,9 +95,9 @@ def test_the_solvers_outputs_follow_on(runs):
 
 
 @pytest.mark.xfail(reason="since the one fluid scheme of issue 29 (2026-12-24) the run resumed with half the step "
-                   "departs from the whole run by 4.5e-6 m against the largest deflection's 5.7e-6 m (1.1% before); "
-                   "not yet explained: shifting and the pair term act per nominal step, so half the step doubles "
-                   "their rate (docs/notes/2026-12-24-wall-condition.md)", strict=False)
+                   "departs from the whole run by 4.8e-6 m against the largest deflection's 9.4e-5 m (5.1%; 1.1% "
+                   "before); with the pair term and shifting off, 5.3%: not they (docs/notes/"
+                   "2026-12-24-wall-condition.md)", strict=False)
 def test_a_run_may_go_on_with_a_finer_time_step(runs):
     whole, _, finer = runs
     with h5py.File(finer / "fluid.h5", "r") as f:
