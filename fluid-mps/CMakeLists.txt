@@ -108,7 +108,7 @@ target_compile_definitions(test_fluid_dambreak PRIVATE MPSFEM_DAMBREAK_DATA="${C
 add_executable(mpsfem-fluid-bench bench/bench.cpp)
 target_link_libraries(mpsfem-fluid-bench PRIVATE mpsfem_fluid fmt::fmt)
 
-# Piston wavemaker theory against ../shared/data/wavemaker (default suite).
+# Piston wavemaker theory against cases/reference/wavemaker (default suite).
 fluid_test(wave_theory fluid)
 target_compile_definitions(test_fluid_wave_theory PRIVATE MPSFEM_WAVEMAKER_DATA="${CMAKE_SOURCE_DIR}/cases/reference/wavemaker")
 

@@ -4,7 +4,7 @@
 
 RUN: an output folder of `./mpsfem run fluid-mps/cases/dambreak.toml` (its fluid.h5 with the probes surge_front
 and column_height, written every step). A: the column width [m] (default 0.05715, the 2.25 in column).
-Experiment (../shared/data/dambreak/, sources in its README): Table 2 (front) and Table 6 (column) as transcribed
+Experiment (cases/reference/dambreak/, sources in its README): Table 2 (front) and Table 6 (column) as transcribed
 in TormodLandet/Ocellaris, and the Fig. 3 front of both column sizes as digitised in pypr/pysph. T = t sqrt(2 g/a),
 Z = front / a; tau = t sqrt(g/a), H = column / 2a. Prints, per run, the error at each tabulated time (the run's
 record interpolated linearly in time); no filtering."""
@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "dambreak"
+DATA = Path(__file__).resolve().parents[2] / "cases" / "reference" / "dambreak"
 G = 9.81
 
 

@@ -14,7 +14,7 @@ namespace mpsfem::structure {
 namespace {
 
 // Water 2 m deep on a clamped-clamped aluminium plate, plane strain, nu = 0.34
-// (../shared/data/hydrostatic_plate/README.md).
+// (cases/reference/hydrostatic_plate/README.md).
 const std::string kPlateCase = R"(
 [time]
 end = 0.01

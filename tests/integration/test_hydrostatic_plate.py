@@ -1,7 +1,7 @@
 """Benchmark 1, short and coarse: a 2 m water column on a clamped aluminium plate
 (cases/hydrostatic_plate.toml at twice its spacing, 0.1 s). The column's added mass is 15 times
 the plate's, so only the implicit scheme runs it. The time-averaged mid-span deflection after the
-first ring-down must match the closed form of ../shared/data/hydrostatic_plate/README.md:
+first ring-down must match the closed form of cases/reference/hydrostatic_plate/README.md:
 
     w_mid = -q L^4 / (384 D),  D = E h^3 / (12 (1 - nu^2)),  q = rho_f g H + rho_s g h.
 
