@@ -17,9 +17,7 @@ void correct_velocity(Particles& particles, const NeighbourList& neighbours, con
     Vec2 sum = Vec2::Zero();
     Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
     neighbours.for_each(i, model.re, [&](int j, double r) {
-      if (r <= 0.0) return;
-      if (particles.kind[j] != Kind::Fluid && (is_dry_wall(particles.free_surface, j) || !sees(facing, particles, i, j)))
-        return;
+      if (r <= 0.0 || !in_pressure_stencil(particles, facing, i, j)) return;
       const Vec2 rij = particles.position[j] - ri;
       const double w = kernel_weight(r, model.re) / (r * r);
       sum += (particles.pressure[j] - pi) * w * rij;

@@ -11,16 +11,6 @@ namespace {
 
 bool is_unknown(const Particles& p, int i) { return !p.free_surface[i]; }
 
-// Whether the pair (i, j) is in the pressure stencils: fluid with fluid, fluid with the wet solid particles it
-// sees; never solid with solid, never a dry solid.
-bool in_stencil(const Particles& p, const std::vector<Vec2>& facing, int i, int j) {
-  const bool fluid_i = p.kind[i] == Kind::Fluid, fluid_j = p.kind[j] == Kind::Fluid;
-  if (fluid_i && fluid_j) return true;
-  if (!fluid_i && !fluid_j) return false;
-  const int solid = fluid_i ? j : i;
-  return !is_dry_wall(p.free_surface, solid) && sees(facing, p, fluid_i ? i : j, solid);
-}
-
 }  // namespace
 
 void assemble_pressure_poisson(const Particles& particles, const NeighbourList& neighbours,
@@ -44,7 +34,7 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
     const int i = system.particle_of_unknown[row];
     int count = 1;  // the diagonal
     neighbours.for_each(i, model.re_laplacian, [&](int j, double r) {
-      count += r > 0.0 && unknown_of[j] >= 0 && in_stencil(particles, facing, i, j);
+      count += r > 0.0 && unknown_of[j] >= 0 && in_pressure_stencil(particles, facing, i, j);
     });
     row_start[row + 1] = count;
   }
@@ -77,7 +67,7 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
     int k = row_start[row], diagonal_slot = -1;
     double diagonal = diagonal_shift, known = 0.0;
     neighbours.for_each_in_index_order(i, model.re_laplacian, [&](int j, double r) {
-      if (r <= 0.0 || !in_stencil(particles, facing, i, j)) return;
+      if (r <= 0.0 || !in_pressure_stencil(particles, facing, i, j)) return;
       const double w = laplacian_scale * kernel_weight(r, model.re_laplacian);
       diagonal += w;
       // The wall condition's hydrostatic step from the fluid particle j to the solid particle i.
@@ -104,7 +94,7 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
     }
     double divergence = 0.0;
     neighbours.for_each(i, model.re_divergence, [&](int j, double r) {
-      if (r <= 0.0 || (particles.kind[j] != Kind::Fluid && !in_stencil(particles, facing, i, j))) return;
+      if (r <= 0.0 || !in_pressure_stencil(particles, facing, i, j)) return;
       Vec2 dv = velocity_star[j] - velocity_star[i];
       if (carried != 0.0) dv += carried * (particles.velocity[j] - particles.velocity[i]);
       divergence += dv.dot(particles.position[j] - ri) / (r * r) * kernel_weight(r, model.re_divergence);

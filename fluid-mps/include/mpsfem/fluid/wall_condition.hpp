@@ -29,10 +29,20 @@ struct WallConditionModel {
 void mark_wall_condition(Particles& particles, const NeighbourList& neighbours, const WallConditionModel& model,
                          std::vector<Vec2>& facing);
 
-// Whether fluid particle f and solid particle s see each other (both stencils ask the same question, so the
-// pressure system stays symmetric).
+// Whether fluid particle f and solid particle s see each other.
 inline bool sees(const std::vector<Vec2>& facing, const Particles& particles, int fluid, int solid) {
   return facing[solid].dot(particles.position[fluid] - particles.position[solid]) >= 0.0;
+}
+
+// Whether the pair (i, j) is in the pressure stencils (the Poisson equation, the divergence of its source and the
+// pressure gradient): fluid with fluid, fluid with the wet solid particles it sees; never solid with solid, never
+// a dry solid. Every stencil asks this one question, so the pressure system stays symmetric.
+inline bool in_pressure_stencil(const Particles& p, const std::vector<Vec2>& facing, int i, int j) {
+  const bool fluid_i = p.kind[i] == Kind::Fluid, fluid_j = p.kind[j] == Kind::Fluid;
+  if (fluid_i && fluid_j) return true;
+  if (!fluid_i && !fluid_j) return false;
+  const int solid = fluid_i ? j : i;
+  return !is_dry_wall(p.free_surface, solid) && sees(facing, p, fluid_i ? i : j, solid);
 }
 
 }  // namespace mpsfem::fluid
