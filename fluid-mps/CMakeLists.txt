@@ -95,8 +95,8 @@ target_include_directories(mpsfem_fluid_app PUBLIC app)
 target_link_libraries(mpsfem_fluid_app PUBLIC mpsfem_fluid mpsfem_protocol PRIVATE fmt::fmt hdf5_c)
 
 # The fluid-only executable: mpsfem-fluid --case FILE --output DIR.
-add_executable(mpsfem-fluid app/main.cpp)
-target_link_libraries(mpsfem-fluid PRIVATE mpsfem_fluid_app CLI11::CLI11)
+add_executable(mpsfem-fluid app/main.cpp app/wave_theory_report.cpp)
+target_link_libraries(mpsfem-fluid PRIVATE mpsfem_fluid_app CLI11::CLI11 fmt::fmt)
 
 # Dam break (Martin & Moyce 1952) with a = 20 spacings: surge front, column height, volume.
 # About 20 s of CPU. Labelled validation while the front and column height are outside 5% (see CASE.md).
@@ -132,4 +132,4 @@ fluid_test(repeat_steps fluid)
 # The coupled fluid's repeated window: the rejected iteration leaves no output, the repeat computes the same
 # RESULT, the accepted window's rows and snapshots are written (default suite, seconds).
 fluid_test(coupled_window fluid)
-target_link_libraries(test_fluid_coupled_window PRIVATE mpsfem_fluid_app fmt::fmt)
+target_link_libraries(test_fluid_coupled_window PRIVATE mpsfem_fluid_app fmt::fmt mpsfem_test_support)

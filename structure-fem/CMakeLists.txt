@@ -37,7 +37,7 @@ gtest_discover_tests(test_structure_fem TEST_PREFIX structure.)
 
 # CoupledStructure driven call by call with constructed messages, as serve() drives it.
 add_executable(test_structure_participant tests/test_coupled_structure.cpp)
-target_link_libraries(test_structure_participant PRIVATE mpsfem_structure_participant GTest::gtest_main)
+target_link_libraries(test_structure_participant PRIVATE mpsfem_structure_participant mpsfem_test_support GTest::gtest_main)
 gtest_discover_tests(test_structure_participant TEST_PREFIX structure.)
 
 # Microseconds per step for 10 ... 1000 elements (`./mpsfem bench structure`).

@@ -9,7 +9,6 @@ against the reference and the passes per window, and writes the history (no filt
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import h5py
@@ -19,8 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
-from mpsfem_launch.plot import middle_node  # noqa: E402
+from mpsfem_analysis.plot import middle_node
 
 
 def mid_span_history(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -10,15 +10,13 @@ RUN: a coupled run's output folder (interface.h5; readable while the run writes 
 from __future__ import annotations
 
 import argparse
-import sys
 import tomllib
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
-from mpsfem_launch.plot import middle_node  # noqa: E402
+from mpsfem_analysis.plot import middle_node
 
 
 def main() -> None:

@@ -1,11 +1,14 @@
 // mpsfem-fluid: runs an MPS scene from a case file, alone or coupled.
 //   mpsfem-fluid --case FILE --output DIR [--endpoint E --heartbeat S --silence S]
 //   mpsfem-fluid --case FILE --output DIR --resume   (fluid alone: go on from DIR's latest snapshot)
+//   mpsfem-fluid wave-theory --case FILE | --period T --depth D [--height H --gravity G --ramp-periods N]
+//                                                    (the wavemaker's theory as JSON, wave_theory_report.hpp)
 // Writes the outputs of fluid_output.hpp. Alone it prints progress lines
 // "@progress time=<s> end=<s> steps=<n>" to stdout, at most about two per second.
 #include "coupled_fluid.hpp"
 #include "fluid_output.hpp"
 #include "restart.hpp"
+#include "wave_theory_report.hpp"
 #include "mpsfem/case_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -13,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 
 namespace fs = std::filesystem;
 using namespace mpsfem::fluid;
@@ -71,9 +75,42 @@ int run_coupled(const fs::path& case_path, const fs::path& output, const std::st
   return mpsfem::protocol::serve(endpoint, "fluid", fluid, liveness);
 }
 
+// The theory of a case's wavemaker (its depth by the solver's own rule) or of the numbers given.
+int wave_theory(int argc, char** argv) {
+  CLI::App app{"the piston wavemaker's theory as JSON: of a case's [wavemaker], or of --period and --depth"};
+  fs::path case_path;
+  WavemakerSettings wave;
+  double gravity = 9.81;
+  auto* from_case = app.add_option("--case", case_path, "case file (TOML) with a [wavemaker]");
+  auto* period = app.add_option("--period", wave.period, "T [s]")->excludes(from_case);
+  auto* depth = app.add_option("--depth", wave.depth, "still-water depth d [m]")->excludes(from_case);
+  app.add_option("--height", wave.height, "wave height H [m] (default 0: the dispersion relation only)")->excludes(from_case);
+  app.add_option("--gravity", gravity, "|g| [m/s^2]")->excludes(from_case);
+  app.add_option("--ramp-periods", wave.ramp_periods, "fade-in length in periods")->excludes(from_case);
+  period->needs(depth);
+  depth->needs(period);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (!case_path.empty()) {
+      mpsfem::cases::CaseFile file = mpsfem::cases::CaseFile::load(case_path);
+      const Scene scene = read_wavemaker_scene(file);
+      wave = scene.fluid.wavemaker;
+      gravity = scene.fluid.gravity.norm();
+    } else if (period->count() == 0) {
+      throw std::invalid_argument("give --case, or --period and --depth");
+    }
+    std::printf("%s\n", wave_theory_json(wave, gravity).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpsfem-fluid wave-theory: %s\n", e.what());
+    return 2;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string_view(argv[1]) == "wave-theory") return wave_theory(argc - 1, argv + 1);
   CLI::App app{"MPS fluid solver: a fluid-only scene (fluid-mps/CASE.md) to [time] end, or, with --endpoint, "
                "the fluid participant of a coupled run (protocol/SPEC.md)"};
   fs::path case_path, output;

@@ -1,6 +1,7 @@
 #include "restart.hpp"
 
 #include "mpsfem/io/h5_series.hpp"
+#include "mpsfem/protocol/time_base.hpp"
 
 #include <fmt/format.h>
 
@@ -122,9 +123,9 @@ RestartPoint restart_point_at_time(const fs::path& output, std::int64_t ticks) {
       } catch (const std::runtime_error&) {
         continue;  // cut short by a kill: not a restart point
       }
-      if (std::llround(time * 1e9) == ticks) return read_snapshot(entry.path());
+      if (std::llround(time / protocol::kSecondsPerTick) == ticks) return read_snapshot(entry.path());
     }
-  throw std::runtime_error(fmt::format("{}: no snapshot at t = {:.9g} s", folder.string(), ticks * 1e-9));
+  throw std::runtime_error(fmt::format("{}: no snapshot at t = {:.9g} s", folder.string(), ticks * protocol::kSecondsPerTick));
 }
 
 std::pair<double, std::size_t> snapshot_time_and_count(const fs::path& path) {

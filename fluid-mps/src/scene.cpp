@@ -181,6 +181,17 @@ Scene read_scene(cases::CaseFile& file, bool read_time) {
   return scene;
 }
 
+Scene read_wavemaker_scene(cases::CaseFile& file) {
+  Scene scene;
+  read_tank(file.section("tank"), scene);
+  Section fluid = file.section("fluid");
+  scene.fluid.spacing = fluid.number("spacing", Bounds::positive());
+  if (fluid.has("gravity")) scene.fluid.gravity = point(fluid, "gravity");
+  if (auto water = file.optional_section("water")) read_water(*water, scene);
+  read_wavemaker(file.section("wavemaker"), scene);
+  return scene;
+}
+
 Particles build_particles(const Scene& scene) {
   Particles particles;
   const double l0 = scene.fluid.spacing;

@@ -69,7 +69,8 @@ void Simulation::assemble_pressure_system(double dt, StepReport& report) {
   compute_number_density(particles_, neighbours_, radii_.number_density);
   // A face particle's solid neighbours sum to the half lattice's asymmetry; a quarter of it is still a direction.
   const double face_asymmetry = lattice_.surface_asymmetry * lattice_.n0_number_density / kDimensions;
-  mark_wall_condition(particles_, neighbours_, {radii_.number_density, radii_.laplacian, 0.25 * face_asymmetry},
+  mark_wall_condition(particles_, neighbours_, {radii_.number_density, radii_.laplacian, 0.25 * face_asymmetry,
+                       1.5 * settings_.spacing, 0.5 * settings_.spacing},
                       facing_);
   detect_free_surface(particles_, neighbours_,
                       {radii_.number_density, lattice_.n0_number_density, lattice_.surface_asymmetry,

@@ -61,6 +61,11 @@ double PistonMotion::velocity(double t, double ramp, bool second_order) const {
   return f * dx + df * x;
 }
 
+double group_speed(double period, double depth, double gravity) {
+  const double k = wavenumber(period, depth, gravity), kd = k * depth;
+  return 2.0 * std::numbers::pi / period / k * 0.5 * (1.0 + 2.0 * kd / std::sinh(2.0 * kd));
+}
+
 double stokes_second_harmonic(double height, double kd, double wavenumber) {
   const double c = 1.0 / std::tanh(kd);
   return wavenumber * height * height / 16.0 * (3.0 * c * c * c - c);

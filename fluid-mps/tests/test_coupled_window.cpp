@@ -2,6 +2,7 @@
 // a repeated window starts again from the window's start (the same commanded motion gives the same RESULT, bit
 // for bit with cg-jacobi), and only the accepted iteration of a window reaches fluid.h5 and the snapshots.
 #include "coupled_fluid.hpp"
+#include "mpsfem/scratch_directory.hpp"
 #include "restart.hpp"
 
 #include <fmt/format.h>
@@ -57,13 +58,6 @@ Scene read_case() {
   return read_scene(file, false);
 }
 
-// One per test: ctest runs the tests of this file side by side, and HDF5 locks its files.
-fs::path empty_directory() {
-  const fs::path dir = fs::path(testing::TempDir()) / testing::UnitTest::GetInstance()->current_test_info()->name();
-  fs::remove_all(dir);
-  return dir;
-}
-
 // The coupler's message as CoupledFluid reads it (its time is serve()'s business).
 protocol::Message message(protocol::Type type, Map data) {
   protocol::Message m;
@@ -97,8 +91,7 @@ class CoupledWindow : public testing::Test {
 
   // The same run in another folder, stopped after window 2 (its last snapshot: step 6, the end of window 2).
   fs::path stopped_after_two_windows() const {
-    const fs::path stopped = dir_.string() + "_stopped";
-    fs::remove_all(stopped);
+    const fs::path stopped = scratch_ / "stopped";
     CoupledFluid first(scene_, "coupled_window.toml", stopped);
     first.hello();
     first.configure(message(protocol::Type::Config, {{"dt", kDt}}));
@@ -115,7 +108,10 @@ class CoupledWindow : public testing::Test {
     return stopped;
   }
 
-  const fs::path dir_ = empty_directory();
+  // One per test (ctest runs the tests of this file side by side, and HDF5 locks its files), removed after the
+  // members below it: the coupled fluid closes its files first.
+  const ScratchDirectory scratch_;
+  const fs::path dir_ = scratch_ / "run";
   const Scene scene_ = read_case();
   std::optional<CoupledFluid> fluid_{std::in_place, scene_, "coupled_window.toml", dir_};  // reset(): fluid.h5 closed
   FloatArray rest_;  // the interface points' positions at the start
@@ -236,7 +232,7 @@ TEST_F(CoupledWindow, AResumedRunMayGoOnWithAnotherTimeStep) {
 
 TEST_F(CoupledWindow, ResumingWithoutASnapshotThereIsRefused) {
   try {
-    CoupledFluid other(scene_, "coupled_window.toml", dir_.string() + "_none");
+    CoupledFluid other(scene_, "coupled_window.toml", scratch_ / "none");
     other.configure(message(protocol::Type::Config, {{"dt", kDt}, {"dt_ticks", 500'000}, {"start_ticks", 1'500'000}}));
     FAIL() << "resumed";
   } catch (const protocol::ProtocolError& e) {

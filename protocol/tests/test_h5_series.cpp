@@ -10,16 +10,12 @@
 #include <thread>
 
 #include "mpsfem/io/h5_series.hpp"
+#include "mpsfem/scratch_directory.hpp"
 
+using mpsfem::ScratchDirectory;
 using mpsfem::io::H5Series;
 
 namespace {
-
-std::filesystem::path scratch(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("mpsfem-h5-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
 
 std::vector<double> read_all(hid_t file, const char* path, std::vector<hsize_t>& dims) {
   const hid_t set = H5Dopen2(file, path, H5P_DEFAULT);
@@ -52,7 +48,8 @@ void write_rows(const std::filesystem::path& file, int rows) {
 }  // namespace
 
 TEST(H5Series, RowsAndFixedDatasetsReadBack) {
-  const auto file = scratch("rows.h5");
+  const ScratchDirectory scratch;
+  const auto file = scratch / "rows.h5";
   write_rows(file, 5);
   const hid_t h = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(h, 0);
@@ -67,7 +64,8 @@ TEST(H5Series, RowsAndFixedDatasetsReadBack) {
 // A particle snapshot's arrays come back bit for bit and take less room than their raw bytes (shuffle + deflate):
 // positions of a lattice with small displacements, as a snapshot holds them.
 TEST(H5Series, LargeFixedArraysAreStoredCompressedAndReadBackExactly) {
-  const auto file = scratch("large.h5");
+  const ScratchDirectory scratch;
+  const auto file = scratch / "large.h5";
   const std::size_t n = 100000;
   std::vector<double> position(2 * n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -92,8 +90,9 @@ TEST(H5Series, LargeFixedArraysAreStoredCompressedAndReadBackExactly) {
 // A writer killed at a random moment leaves a file a SWMR reader opens, with every
 // row it holds complete and correct.
 TEST(H5Series, KilledWriterLeavesReadableRows) {
+  const ScratchDirectory scratch;  // the killed child runs no destructor: the parent alone removes it
   for (int trial = 0; trial < 3; ++trial) {
-    const auto file = scratch("killed-" + std::to_string(trial) + ".h5");
+    const auto file = scratch / ("killed-" + std::to_string(trial) + ".h5");
     const pid_t child = fork();
     if (child == 0) {
       write_rows(file, 1'000'000);
@@ -117,7 +116,8 @@ TEST(H5Series, KilledWriterLeavesReadableRows) {
 // A resumed run keeps, per group, the rows whose tick (the group's own `tick`, or the nearest enclosing
 // group's) is at most the restart tick; groups written at different rates keep different counts.
 TEST(H5Series, CarryUntilKeepsEachGroupsRowsUpToTheTick) {
-  const auto before = scratch("before.h5"), after = scratch("after.h5");
+  const ScratchDirectory scratch;
+  const auto before = scratch / "before.h5", after = scratch / "after.h5";
   auto layout = [](H5Series& out) {
     struct {
       H5Series::Series *fast_tick, *fast_value, *slow_tick, *slow_nested, *untimed;
@@ -161,7 +161,8 @@ TEST(H5Series, CarryUntilKeepsEachGroupsRowsUpToTheTick) {
 
 TEST(H5Series, CarryUntilFillsASeriesTheEarlierFileLeftOutRowForRowWithItsTicks) {
   // A packed record leaves a derivable series out; the resumed run's rows must still line up with the ticks.
-  const auto before = scratch("left_out_before.h5"), after = scratch("left_out_after.h5");
+  const ScratchDirectory scratch;
+  const auto before = scratch / "left_out_before.h5", after = scratch / "left_out_after.h5";
   {
     H5Series out(before);
     auto& tick = out.series("g/tick", {}, true);
@@ -195,7 +196,8 @@ TEST(H5Series, CarryUntilFillsASeriesTheEarlierFileLeftOutRowForRowWithItsTicks)
 }
 
 TEST(H5Series, CarryUntilRefusesRowsOfAnotherShape) {
-  const auto before = scratch("shape_before.h5"), after = scratch("shape_after.h5");
+  const ScratchDirectory scratch;
+  const auto before = scratch / "shape_before.h5", after = scratch / "shape_after.h5";
   {
     H5Series out(before);
     auto& tick = out.series("g/tick", {}, true);

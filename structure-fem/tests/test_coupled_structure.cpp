@@ -3,7 +3,6 @@
 // state and the accepted iteration of every window, never a rejected one, and a repeated
 // window computes what a run without the rejected iterations computes.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -12,6 +11,7 @@
 #include "beam_fixtures.hpp"
 #include "coupled_structure.hpp"
 #include "mpsfem/io/h5_series.hpp"
+#include "mpsfem/scratch_directory.hpp"
 
 namespace mpsfem::structure {
 namespace {
@@ -32,12 +32,6 @@ StructureCase cantilever_case() {
   setup.bodies[0].damping = {0.5, 1e-4};
   setup.gravity = {0.0, -9.81};
   return setup;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("mpsfem-structure-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
 }
 
 // The nodal load of one iteration: a vertical force at the free tip.
@@ -99,7 +93,8 @@ std::vector<double> nodal_row(const fs::path& file, const std::string& path, std
 double tick(std::int64_t window) { return static_cast<double>(window * kDtTicks); }
 
 TEST(StructureParticipant, OutputHoldsOnlyTheAcceptedIterations) {
-  const fs::path file = scratch("accepted.h5");
+  const ScratchDirectory scratch;
+  const fs::path file = scratch / "accepted.h5";
   std::vector<double> accepted;
   {
     Driver driver(file);
@@ -114,14 +109,15 @@ TEST(StructureParticipant, OutputHoldsOnlyTheAcceptedIterations) {
 }
 
 TEST(StructureParticipant, RepeatedWindowsComputeWhatARunWithoutTheRejectedIterationsComputes) {
+  const ScratchDirectory scratch;
   std::vector<double> repeated, direct;
   {
-    Driver driver(scratch("repeated.h5"));
+    Driver driver(scratch / "repeated.h5");
     driver.window(1, {-1e3, -3e3, -2e3});
     repeated = driver.window(2, {4e3, 1e3});
   }
   {
-    Driver driver(scratch("direct.h5"));
+    Driver driver(scratch / "direct.h5");
     driver.window(1, {-2e3});
     direct = driver.window(2, {1e3});
   }
@@ -132,7 +128,8 @@ TEST(StructureParticipant, RepeatedWindowsComputeWhatARunWithoutTheRejectedItera
 // last accepted window. With iter always 0 (the staggered scheme) this is the only change:
 // each row is written when the next window begins.
 TEST(StructureParticipant, OutputEndsAtTheLastAcceptedWindow) {
-  const fs::path file = scratch("killed.h5");
+  const ScratchDirectory scratch;
+  const fs::path file = scratch / "killed.h5";
   {
     Driver driver(file);
     driver.window(1, {-1e3});
@@ -142,16 +139,18 @@ TEST(StructureParticipant, OutputEndsAtTheLastAcceptedWindow) {
 }
 
 TEST(StructureParticipant, TheSameTickAgainWithoutARepeatIsRejected) {
-  Driver driver(scratch("again.h5"));
+  const ScratchDirectory scratch;
+  Driver driver(scratch / "again.h5");
   driver.window(1, {-1e3});
   EXPECT_THROW(driver.structure().advance(advance(1, 1, -1e3)), protocol::ProtocolError);
 }
 
 // A run resumed at window 4 from its own structure.h5 (every row is a restart point) writes what the run
 // that never stopped writes, bit for bit: states, loads and the energy account, an added mass's too.
-void expect_resumed_run_to_match(const StructureCase& setup, const std::string& name) {
+void expect_resumed_run_to_match(const StructureCase& setup) {
   const auto loads = [](std::int64_t w) { return std::vector<double>{-1e3 * double(w), -0.9e3 * double(w)}; };
-  const fs::path whole = scratch(name + "_whole.h5"), resumed = scratch(name + "_resumed.h5");
+  const ScratchDirectory scratch;
+  const fs::path whole = scratch / "whole.h5", resumed = scratch / "resumed.h5";
   {
     Driver driver(whole, 0, setup);
     for (std::int64_t w = 1; w <= 8; ++w) driver.window(w, loads(w));
@@ -178,16 +177,17 @@ void expect_resumed_run_to_match(const StructureCase& setup, const std::string& 
   EXPECT_FALSE(fs::exists(resumed.string() + ".before-resume"));
 }
 
-TEST(StructureParticipant, AResumedRunWritesWhatTheWholeRunWrites) { expect_resumed_run_to_match(cantilever_case(), "plain"); }
+TEST(StructureParticipant, AResumedRunWritesWhatTheWholeRunWrites) { expect_resumed_run_to_match(cantilever_case()); }
 
 TEST(StructureParticipant, AResumedRunWithAnAddedMassWritesWhatTheWholeRunWrites) {
   StructureCase setup = cantilever_case();
   setup.bodies[0].added_mass = 50.0;
-  expect_resumed_run_to_match(setup, "added_mass");
+  expect_resumed_run_to_match(setup);
 }
 
 TEST(StructureParticipant, ResumingWhereNoRowWasSavedIsRefused) {
-  const fs::path file = scratch("no_row.h5");
+  const ScratchDirectory scratch;
+  const fs::path file = scratch / "no_row.h5";
   {
     Driver driver(file);
     driver.window(1, {-1e3});

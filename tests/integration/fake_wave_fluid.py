@@ -2,7 +2,7 @@
 writes DIR/fluid.h5 and DIR/snapshots/ as mpsfem-fluid does (fluid-mps/CASE.md, "Output"), from formulas, in
 well under a second, so the study and plot machinery can be tested on known answers.
 
-- Level probes: still depth + the piston's linear wave at the gauge (mpsfem_launch.wave_analysis.PistonWave),
+- Level probes: still depth + the piston's linear wave at the gauge (mpsfem_analysis.wave_analysis.PistonWave),
   its height times [fluid] fake_height_factor (default 1), delayed by fake_delay seconds (default 0), plus a
   reflected wave of fake_reflection times the incident amplitude (default 0) travelling back to the paddle.
 - Pressure probes: one impact per wave period, a Gaussian pulse (width 5 ms) at t_n = fake_impact_start + n T
@@ -26,7 +26,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from mpsfem_launch.wave_analysis import wave_from_case
+from mpsfem_analysis.wave_analysis import wave_from_case
 
 
 def main() -> int:

@@ -25,8 +25,8 @@ import numpy as np
 import pytest
 
 from coupled_runs import ROOT, launch, open_recording, write_case
-from mpsfem_launch.coupling_metrics import Recording, accepted_substeps, fluid_work
-from mpsfem_launch.study import _figures
+from mpsfem_analysis.coupling_metrics import Recording, accepted_substeps, fluid_work
+from mpsfem_analysis.study import _figures
 
 END, STOP = 0.06, 0.03
 FINER_DT = 2.5e-4  # the third run goes on from STOP with half the time step

@@ -12,16 +12,13 @@ gate's added mass (structure-fem/CASE.md) the passes fail to converge on some ma
 
 from __future__ import annotations
 
-import sys
 import tomllib
 
 import numpy as np
 import pytest
 
 from coupled_runs import ROOT, launch, open_recording, write_case
-
-sys.path.insert(0, str(ROOT / "docs" / "results"))
-from compare_tip import load_reference  # noqa: E402  (the figures' own reading)
+from mpsfem_analysis.compare_tip import load_reference  # the figures' own reading
 
 DATA = ROOT / "cases" / "reference" / "elastic_gate"
 TIMES = (0.02, 0.03)

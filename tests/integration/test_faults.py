@@ -100,6 +100,19 @@ def test_a_killed_or_stopped_participant_stops_the_run(tmp_path, victim, sig, ve
     check_recording(output)
 
 
+# The coupler notices a lost participant within milliseconds and exits 3, often before the launcher's next look
+# (every 50 ms), so the coupler used to be named as the cause in most tries; repeated so that the race shows.
+@pytest.mark.parametrize("attempt", range(4))
+def test_the_killed_structure_is_named_as_the_cause_not_the_coupler_that_reacted(tmp_path, attempt):
+    output = tmp_path / "run"
+    launcher = start(fault_case(tmp_path), output)
+    pids = wait_for_windows(output)
+    os.kill(pids["structure"], signal.SIGKILL)
+    report = finish(launcher, within=SILENCE + 15)
+    assert launcher.returncode != 0
+    assert "run failed: structure (fake-sdof) was killed by SIGKILL" in report, report
+
+
 @pytest.mark.parametrize("fault,verdict", [
     ({"malformed_at_step": 40}, "fluid failed: malformed message: message: not msgpack"),
     ({"hang_at_step": 40}, "fluid failed: alive but gave no answer within the step timeout of 2.0 s"),

@@ -8,8 +8,9 @@ docs/results (compare_tip.py, whose functions this uses).
 Issue 29's criteria 5 and 6 on the same runs: the gate inside the three references' band widened by 5 mm over
 0-0.4 s with its peak in 39-50 mm; the obstacle's peak within 10% of the four codes' mean at 0.20-0.28 s.
 
-Measured 2026-12-24 (one scheme, wall condition): the gate peaks at 35.7 mm at 0.108 s and stays in the band; the
-obstacle peaks at 39.1 mm at 0.228 s (-15.9% of the codes' mean 46.5 mm); about 8 min each on 1 thread.
+Measured 2026-12-24 (one scheme, wall condition with its contact rule): the gate peaks at 36.5 mm at 0.110 s and
+stays in the band; the obstacle peaks at 38.4 mm at 0.235 s (-17.4% of the codes' mean 46.5 mm); 6-8 min each on
+1 thread.
 """
 
 from __future__ import annotations
@@ -24,16 +25,14 @@ import numpy as np
 import pytest
 
 from coupled_runs import ROOT, launch, write_case
-
-sys.path.insert(0, str(ROOT / "docs" / "results"))
-from compare_tip import load_reference, peak, tip_history  # noqa: E402  (the figures' own reading)
+from mpsfem_analysis.compare_tip import load_reference, peak, tip_history  # the figures' own reading
 
 DATA = ROOT / "cases" / "reference"
 PEAK_MARGIN = 0.25  # of the references' smallest and largest peak
 TIME_MARGIN = 0.03  # s, around their earliest and latest peak time
 
 
-def check_peak(run, references: str) -> None:
+def check_peak(run, references: str, measured) -> None:
     files = sorted(glob.glob(str(DATA / references)))
     if not files:
         pytest.fail(f"reference data not found: {DATA / references}")
@@ -43,6 +42,7 @@ def check_peak(run, references: str) -> None:
     early, late = theirs[:, 0].min() - TIME_MARGIN, theirs[:, 0].max() + TIME_MARGIN
     report = (f"tip x peak {value * 1e3:.2f} mm at {when:.3f} s; references {np.round(theirs[:, 1] * 1e3, 2)} mm "
               f"at {np.round(theirs[:, 0], 3)} s")
+    measured(f"{value * 1e3:.1f} mm at {when:.3f} s")
     assert early <= when <= late, report
     assert low <= value <= high, report
 
@@ -66,11 +66,15 @@ def runs(tmp_path_factory):
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
 @pytest.mark.parametrize("case, references", [
-    ("elastic_gate", "elastic_gate/*_x*"),
-    ("elastic_obstacle", "elastic_obstacle/*.csv"),
+    pytest.param("elastic_gate", "elastic_gate/*_x*", marks=pytest.mark.benchmark(
+        name="2: elastic gate", figure="tip x peak and its time",
+        target="the references' peaks -25%/+25%, their times +-0.03 s")),
+    pytest.param("elastic_obstacle", "elastic_obstacle/*.csv", marks=pytest.mark.benchmark(
+        name="3: elastic obstacle", figure="tip x peak and its time",
+        target="the references' peaks -25%/+25%, their times +-0.03 s")),
 ])
-def test_the_tip_peaks_with_the_references(runs, case, references):
-    check_peak(runs(case), references)
+def test_the_tip_peaks_with_the_references(runs, case, references, measured):
+    check_peak(runs(case), references, measured)
 
 
 def gate_band(t):
@@ -85,9 +89,11 @@ def gate_band(t):
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the gate peaks at 35.7 mm at 0.108 s (39-50 mm asked); "
+@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the gate peaks at 36.5 mm at 0.110 s (39-50 mm asked); "
                    "it stays inside the band", strict=False)
-def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs):
+@pytest.mark.benchmark(name="2: elastic gate", figure="tip x over 0-0.4 s and its peak (issue 29)",
+                       target="inside the references' band + 5 mm; peak 39-50 mm")
+def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs, measured):
     rows = tip_history(runs("elastic_gate"), 0, 0)
     inside = rows[:, 0] <= 0.4
     t, x = rows[inside, 0], rows[inside, 1]
@@ -95,6 +101,7 @@ def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs):
     low, high = gate_band(t)
     outside = np.maximum(low - 0.005 - x, x - high - 0.005)
     worst = int(np.argmax(outside))
+    measured(f"peak {x.max() * 1e3:.1f} mm; {outside[worst] * 1e3:+.1f} mm past the band + 5 mm at worst")
     assert outside[worst] <= 0.0, f"x = {x[worst] * 1e3:.1f} mm at {t[worst]:.3f} s, band + 5 mm " \
         f"{(low[worst] - 0.005) * 1e3:.1f}-{(high[worst] + 0.005) * 1e3:.1f} mm"
     assert 0.039 <= x.max() <= 0.050, f"peak {x.max() * 1e3:.1f} mm"
@@ -102,13 +109,16 @@ def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs):
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 39.1 mm at 0.228 s, -15.9% of the "
+@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 38.4 mm at 0.235 s, -17.4% of the "
                    "codes' mean 46.5 mm (10% asked)", strict=False)
-def test_issue29_obstacle_peaks_within_10_percent_of_the_codes_mean(runs):
+@pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak against the four codes' mean (issue 29)",
+                       target="within 10% of the mean, at 0.20-0.28 s")
+def test_issue29_obstacle_peaks_within_10_percent_of_the_codes_mean(runs, measured):
     files = sorted(glob.glob(str(DATA / "elastic_obstacle" / "*.csv")))
     assert len(files) == 4, f"expected the four codes' curves, found {len(files)}"
     mean = np.mean([peak(load_reference(path, False))[1] for path in files])
     when, value = peak(tip_history(runs("elastic_obstacle"), 0, 0))
+    measured(f"{value * 1e3:.1f} mm at {when:.3f} s ({value / mean - 1:+.1%} of {mean * 1e3:.1f} mm)")
     assert 0.20 <= when <= 0.28, f"peak at {when:.3f} s"
     assert abs(value / mean - 1) <= 0.10, f"peak {value * 1e3:.1f} mm against the codes' mean {mean * 1e3:.1f} mm"
 
@@ -133,7 +143,9 @@ def obstacle_variant(tmp_path, name: str, overrides: dict, threads: int = 1) -> 
 
 @pytest.mark.validation
 @pytest.mark.timeout(4 * 5400)
-def test_issue29_obstacle_peak_is_robust_within_5_percent(runs, tmp_path):
+@pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak across PPE and structure tolerances, threads",
+                       target="spread within 5%")
+def test_issue29_obstacle_peak_is_robust_within_5_percent(runs, tmp_path, measured):
     """Criterion 6's robustness: runs that differ only in the PPE tolerance (1e-6, 1e-8), the structure's tolerance
     (1e-8, 1e-10) or the thread count (1, 2) peak within 5% of each other. Measured 2026-12-24: 39.1, 39.1, 38.3
     and 38.7 mm (2.1%), about 8 min each on a free core. The criterion's other structure solver is not in the box
@@ -146,5 +158,6 @@ def test_issue29_obstacle_peak_is_robust_within_5_percent(runs, tmp_path):
     }
     values = np.array(list(peaks.values()))
     spread = values.max() / values.min() - 1
+    measured(f"spread {spread:.1%} ({values.min() * 1e3:.1f}-{values.max() * 1e3:.1f} mm)")
     assert len(values) == 4
     assert spread <= 0.05, f"peaks {({k: round(v * 1e3, 2) for k, v in peaks.items()})} mm: spread {spread:.1%}"

@@ -69,7 +69,9 @@ def test_every_window_converged(coarse):
 
 @pytest.mark.validation
 @pytest.mark.timeout(3600)  # above the suite's 600 s: the run alone takes 11 min on 1 thread
-def test_full_case_mean_deflection(tmp_path):
+@pytest.mark.benchmark(name="1: hydrostatic plate", figure="mean mid-span deflection over 0.1-0.5 s",
+                       target="within 3% of the closed form")
+def test_full_case_mean_deflection(tmp_path, measured):
     """cases/hydrostatic_plate.toml as it is (spacing 0.0125 m, 0.5 s; about 11 min on 1 thread).
     Measured: -6.882e-5 m over 0.1-0.5 s (+0.32%), 4.8 passes per window."""
     with open(ROOT / "cases" / "hydrostatic_plate.toml", "rb") as f:
@@ -82,4 +84,5 @@ def test_full_case_mean_deflection(tmp_path):
         deflection = f["structure/result/displacement"][:, :, 1]
     middle = int(np.argmin(np.abs(nodes[:, 0] - 0.5)))
     mean = deflection[t >= 0.1, middle].mean()
+    measured(f"{mean:.3e} m ({mean / closed_form(case) - 1.0:+.2%})")
     assert abs(mean / closed_form(case) - 1.0) < TOLERANCE, mean

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import tomli_w
 
-from mpsfem_launch.wave_analysis import PistonWave
+from mpsfem_analysis.wave_analysis import PistonWave
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
@@ -65,7 +65,7 @@ def test_plot_writes_the_figures_and_the_peak_pressures(tmp_path):
 
 def test_plot_of_a_coupled_run_draws_the_mid_body_displacement(tmp_path):
     from coupled_runs import demo_case, launch, write_case
-    from mpsfem_launch.plot import middle_node, read_body_displacements
+    from mpsfem_analysis.plot import middle_node, read_body_displacements
 
     run = launch(write_case(tmp_path / "demo.toml", demo_case(time={"end": 0.2, "dt": 1e-3})), tmp_path / "demo")
     assert run.returncode == 0, run.stderr
@@ -81,7 +81,7 @@ def test_plot_of_a_coupled_run_draws_the_mid_body_displacement(tmp_path):
 
 
 def test_snapshots_draw_the_structure_displaced_at_the_nearest_window_magnified_by_a_power_of_ten():
-    from mpsfem_launch.plot import displaced_bodies
+    from mpsfem_analysis.plot import displaced_bodies
 
     nodes = np.column_stack([np.linspace(3.5, 4.5, 5), np.full(5, 1.125)])
     t = np.array([5.0, 5.002, 5.004])

@@ -1,4 +1,4 @@
-"""mpsfem_launch.wave_analysis on synthetic signals: the harmonic fit recovers height, phase and the second
+"""mpsfem_analysis.wave_analysis on synthetic signals: the harmonic fit recovers height, phase and the second
 harmonic, the phase drift the period, and the two-gauge separation a known reflection coefficient;
 a wrong gauge distance or a swapped gauge order gives a wrong answer (so the conventions are pinned)."""
 
@@ -9,9 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from mpsfem_launch.wave_analysis import (
+from mpsfem_analysis.wave_analysis import (
     PistonWave,
-    biesel_height_per_stroke,
     fit_harmonics,
     phase_error,
     reflection_from_gauges,
@@ -40,10 +39,10 @@ def test_the_paper_tank_theory_matches_case_md():
     assert k * D == pytest.approx(2.94, abs=0.015)  # 2.950; CASE.md rounds it down
     # 4 sinh^2(kd) / (sinh 2kd + 2kd) at kd = 2.950 is 1.927 (stroke 0.0778 m); CASE.md's "H/S = 1.99,
     # S = 0.0755 m" does not follow from that formula.
-    assert biesel_height_per_stroke(k * D) == pytest.approx(1.9268, abs=1e-3)
     wave = PistonWave(H, T, D)
+    assert wave.height_per_stroke == pytest.approx(1.9268, abs=1e-3)
     assert wave.stroke == pytest.approx(H / 1.9268, rel=1e-3)
-    assert biesel_height_per_stroke(20.0) == pytest.approx(2.0, abs=1e-6)  # deep water: H/S -> 2
+    assert PistonWave(H, T, 7.3).height_per_stroke == pytest.approx(2.0, abs=1e-6)  # deep water (kd = 20): H/S -> 2
     assert W**2 == pytest.approx(9.81 * k * math.tanh(k * D), rel=1e-12)
     assert wave.second_harmonic == pytest.approx(k * H**2 / 16 * (3 / math.tanh(k * D) ** 3 - 1 / math.tanh(k * D)))
 

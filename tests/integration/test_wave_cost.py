@@ -67,6 +67,23 @@ def test_the_state_a_bench_started_from_is_kept_and_packed_and_used_again(tmp_pa
     assert costs(tmp_path / "packed")["dt0.002"]["from_s"] == pytest.approx(2.5)
 
 
+def test_a_missing_state_is_made_by_running_the_case_to_the_requested_time(tmp_path):
+    fake = {"solver": "external", "command": [sys.executable, str(HERE / "fake_wave_fluid.py")]}
+    case = tank_case(tmp_path, fake, end=30.0)
+    assert study(case, tmp_path / "study", "fixed", end=3.0).returncode == 0
+    for snapshot in (tmp_path / "study").glob("*/run/snapshots/*.h5"):  # as in a study kept in git
+        snapshot.unlink()
+    done = bench(tmp_path / "study", "--at", "2.0", "--span", "0.1")
+    assert done.returncode == 0, done.stderr
+    assert "making one, running it with dt0.002 from t = 0 to 2 s (expected about" in done.stderr
+    kept = tmp_path / "study" / "states" / "tiny_tank"
+    assert [p.name for p in (kept / "snapshots").glob("*.h5")] == ["step_004000.h5"]  # the fake's snapshot at 2.0 s
+    assert not (kept / "making").exists()
+    assert costs(tmp_path / "study")["dt0.002"]["from_s"] == pytest.approx(2.0)
+    again = bench(tmp_path / "study", "--at", "2.0", "--span", "0.1")
+    assert again.returncode == 0 and "making one" not in again.stderr
+
+
 def test_bench_on_the_mps_fluid_resumes_each_setting_at_its_own_step(tmp_path):
     # l0 = 0.05 m, 1,260 particles; snapshots every 0.2 s of the case's 2e-3 s step; a few seconds in all.
     case = tank_case(tmp_path, {"solver": "mps", "output_every": 100}, end=0.4)

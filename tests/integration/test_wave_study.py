@@ -20,7 +20,7 @@ import h5py
 import pytest
 import tomli_w
 
-from mpsfem_launch.wave_analysis import wavenumber, wrap
+from mpsfem_analysis.wave_analysis import wavenumber, wrap
 
 HERE = Path(__file__).resolve().parent
 T = 1.2
@@ -152,13 +152,15 @@ def test_an_interrupted_study_stops_and_leaves_the_next_runs_for_later(tmp_path)
 def test_wave_study_rejects_a_bad_dt_setting(tmp_path):
     case = tank_case(tmp_path, {"solver": "external", "command": [sys.executable, str(HERE / "fake_wave_fluid.py")]}, 5.0)
     with pytest.raises(ValueError, match="--dt"):
-        from mpsfem_launch.wave_study import parse_dt
+        from mpsfem_analysis.wave_study import parse_dt
         parse_dt("fast", 2e-3)
     assert study(case, tmp_path / "s", "-1").returncode != 0
 
 
 @pytest.mark.validation
-def test_wave_study_on_the_mps_fluid_in_a_tiny_tank(tmp_path):
+@pytest.mark.benchmark(name="wave study, MPS fluid", figure="the tiny tank's row: height and phase error",
+                       target="one row of 1,260 particles; finite errors where it completed")
+def test_wave_study_on_the_mps_fluid_in_a_tiny_tank(tmp_path, measured):
     # l0 = 0.05 m, 3 m tank, ramp of one period, 4.2 s: one steady period at the 1 m gauge. About 50-80 s.
     case = tank_case(tmp_path, {"solver": "mps"}, end=4.2, ramp=1.0)
     started = time.monotonic()
@@ -167,6 +169,7 @@ def test_wave_study_on_the_mps_fluid_in_a_tiny_tank(tmp_path):
     assert len(rows) == 1, result.stderr
     r = rows[0]
     print(f"tiny tank study: {time.monotonic() - started:.0f} s; {r}")
+    measured(f"completed {r['completed']}, height {r['height_error_pct']}%, phase {r['phase_error_deg']} deg")
     assert r["dt_setting"] == "adaptive" and int(r["particles"]) == 1260
     if r["completed"] == "True":
         assert math.isfinite(float(r["height_error_pct"])) and math.isfinite(float(r["phase_error_deg"]))

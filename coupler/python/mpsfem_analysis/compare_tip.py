@@ -1,6 +1,6 @@
 """Tip displacement of a coupled run's body against other codes' curves.
 
-    python docs/results/compare_tip.py RUN REFERENCE_GLOB OUT.png [--component x|y] [--body N] [--offset]
+    python -m mpsfem_analysis.compare_tip RUN REFERENCE_GLOB OUT.png [--component x|y] [--body N] [--offset]
 
 RUN: a coupled run's output folder (its interface.h5 holds the structure's displacements per window).
 REFERENCE_GLOB: files of rows (t [s], value [m]), comma- or space-separated; with --offset each curve is
@@ -34,8 +34,9 @@ def tip_history(run: Path, component: int, body: int) -> np.ndarray:
         displacement = f["structure/result/displacement"][()]
         tick = f["structure/result/tick"][()]
         node_body = f["structure/nodes/body"][()]
+        seconds_per_tick = float(f.attrs["seconds_per_tick"])
     last_node = np.flatnonzero(node_body == body)[-1]  # the body's `end` node
-    return np.column_stack([tick * 1e-9, displacement[:, last_node, component]])
+    return np.column_stack([tick * seconds_per_tick, displacement[:, last_node, component]])
 
 
 def write_tip_csv(run: Path, out: Path, body: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -1,11 +1,11 @@
 """The flexible plate beside the rigid one (paper section 3.3, Fig. 16): mid-plate displacement and the pressure at
 one probe, with per-period peak and impact duration.
 
-    python docs/results/flexible_vs_rigid.py RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1] \
+    python -m mpsfem_analysis.flexible_vs_rigid RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1] \
         [--smooth 0.005] [--windows T0:T1,T0:T1,...]
 
 RIGID_RUN: a fluid-only plate run (fluid.h5); FLEXIBLE_RUN: the coupled run of the same scene (fluid.h5 and
-interface.h5). Impact periods are those of `./mpsfem plot` (coupler/python/mpsfem_launch/plot.py), taken over
+interface.h5). Impact periods are those of `./mpsfem plot` (plot.py), taken over
 the time both runs cover, or with --windows the given time windows, one impact each (runs that cover only the first
 impacts, while the wave is still ramping in). Per window: the peak pressure at the probe, of the raw samples and of
 their --smooth running mean (plate_peaks.py), and the impact duration, the length of the stretch around the
@@ -16,15 +16,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
-from mpsfem_launch.plot import (  # noqa: E402
-    _plt, impact_periods, middle_node, read_body_displacements, read_case, read_probes)
-from mpsfem_launch.wave_analysis import wave_from_case  # noqa: E402
-from plate_peaks import running_mean  # noqa: E402  (beside this script)
+from .plate_peaks import MARKDOWN_WIDTH, running_mean
+from .plot import _plt, impact_periods, middle_node, read_body_displacements, read_case, read_probes
+from .wave_analysis import wave_from_case
 
 
 def mid_displacement(run: Path) -> np.ndarray:
@@ -87,10 +86,11 @@ def main() -> int:
             sys.exit(f"--windows: {late[0][0]:g}:{late[0][1]:g} ends after {end:g} s, where one of the runs ends")
     kind = "given windows" if args.windows else "impact periods"
     ms = f"{args.smooth * 1e3:g} ms"
-    lines = [f"Probe {args.probe}, per window: the peak pressure of the raw samples and of their {ms} running mean, "
-             f"and the impact duration (the {ms} mean above {args.level:g} of its peak: raw samples are single-step "
-             f"spikes); mean (sample std) over {len(periods)} {kind}"
-             + (": " + ", ".join(f"{a:.3f}-{b:.3f} s" for a, b in periods) + "." if periods else "."), "",
+    caption = (f"Probe {args.probe}, per window: the peak pressure of the raw samples and of their {ms} running mean, "
+               f"and the impact duration (the {ms} mean above {args.level:g} of its peak: raw samples are single-step "
+               f"spikes); mean (sample std) over {len(periods)} {kind}"
+               + (": " + ", ".join(f"{a:.3f}-{b:.3f} s" for a, b in periods) + "." if periods else "."))
+    lines = [*textwrap.wrap(caption, MARKDOWN_WIDTH), "",
              f"| plate | raw peak [kPa] | {ms} peak [kPa] | duration [ms] |", "|---|---|---|---|"]
     smooth = {name: running_mean(series, args.smooth) for name, series in common.items()}
     std = lambda a: np.std(a, ddof=1) if len(a) > 1 else float("nan")

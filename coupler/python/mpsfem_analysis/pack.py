@@ -10,7 +10,7 @@ points' positions and velocities (fluid/advance/position and velocity: derivable
 fluid-side energy of `study coupling` reads the velocities, so it is computed on a run's own record, not on a
 pack). Of the particle snapshots only a run's restart point, and only where the run has not reached its case's end:
 the latest complete snapshot (fluid only) or the one at the latest window end where the fluid, the structure and
-the coupler all saved their state (coupled; restart_point.py). Also kept: a folder's states/ (the particle states
+the coupler all saved their state (coupled; mpsfem_launch/restart_point.py). Also kept: a folder's states/ (the particle states
 `bench waves` starts from, STATES, so that the benchmark runs again on the next machine) and a study's
 wave_cost.json. Left out: logs, every other snapshot, the XDMF index (the fluid writes it again when it resumes),
 pids.json and fluid.h5.before-resume.
@@ -28,8 +28,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from mpsfem_launch.restart_point import common_restart_tick, complete_snapshots
+
 from .coupling_metrics import accepted_substeps
-from .restart_point import common_restart_tick, complete_snapshots
 
 RECORDS = ("fluid.h5", "structure.h5", "interface.h5")
 SMALL_FILES = ("case.toml", "done.json", "timing.json", "wave_cost.json")

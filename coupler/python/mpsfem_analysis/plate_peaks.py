@@ -1,9 +1,9 @@
 """Average peak pressure along the plate for several runs side by side (paper Fig. 14), with the noise.
 
-    python docs/results/plate_peaks.py RUN [RUN ...] --out PREFIX [--smooth 0.005]
+    python -m mpsfem_analysis.plate_peaks RUN [RUN ...] --out PREFIX [--smooth 0.005]
 
 Each RUN is a plate run's output folder (case.toml, fluid.h5). The impact periods and per-period peaks are
-those of `./mpsfem plot` (coupler/python/mpsfem_launch/plot.py: whole wave periods after the ramp and the first
+those of `./mpsfem plot` (plot.py: whole wave periods after the ramp and the first
 full arrival, cut at the quietest phase). Writes PREFIX.png (mean peak per probe and run, error bars one sample
 std over the periods) and PREFIX.md (the table), and prints the table. Two statistics per probe: the raw peak
 (no filtering) and the peak of the pressure averaged over a centred window of --smooth seconds (5 ms by
@@ -14,13 +14,15 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "coupler" / "python"))
-from mpsfem_launch.plot import _plt, impact_periods, peak_pressures, probe_kinds, read_case, read_probes  # noqa: E402
-from mpsfem_launch.wave_analysis import wave_from_case  # noqa: E402
+from .plot import _plt, impact_periods, peak_pressures, probe_kinds, read_case, read_probes
+from .wave_analysis import wave_from_case
+
+MARKDOWN_WIDTH = 120  # the longest prose line of the project's Markdown (tests/test_markdown_lines.py)
 
 
 def running_mean(series: np.ndarray, window: float) -> np.ndarray:
@@ -56,8 +58,9 @@ def run_peaks(run: Path, window: float) -> dict:
 
 
 def table(results: list[dict], window: float) -> str:
-    lines = [f"Mean peak pressure per impact period [kPa] (sample std over the periods); raw = no filtering, "
-             f"{window * 1e3:g} ms = peak of the {window * 1e3:g} ms running mean.", ""]
+    caption = (f"Mean peak pressure per impact period [kPa] (sample std over the periods); raw = no filtering, "
+               f"{window * 1e3:g} ms = peak of the {window * 1e3:g} ms running mean.")
+    lines = [*textwrap.wrap(caption, MARKDOWN_WIDTH), ""]
     head = "| probe | x [m] |" + "".join(f" S/H {r['s_over_h']:.1f} raw | S/H {r['s_over_h']:.1f} {window * 1e3:g} ms |"
                                       for r in results)
     lines += [head, "|" + "---|" * (2 + 2 * len(results))]

@@ -35,7 +35,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .run import say
+from mpsfem_launch.run import say
+
 from .wave_analysis import PistonWave, wave_from_case
 
 NO_FILTERING = "no filtering"

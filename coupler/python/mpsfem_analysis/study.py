@@ -16,9 +16,11 @@ from pathlib import Path
 
 import tomli_w
 
+from mpsfem_launch.run import DEMO, INTERRUPTED, run_case, say
+from mpsfem_launch.scene import ROOT
+from mpsfem_protocol import SECONDS_PER_TICK
+
 from .coupling_metrics import Recording, difference_against, fluid_work, largest_motion_node, structure_work
-from .run import DEMO, INTERRUPTED, run_case, say
-from .scene import ROOT
 
 DEFAULT_K = (1, 2, 5, 10, 20, 50)
 
@@ -49,7 +51,7 @@ def _figures(summary: dict, folder: Path, reference: Recording | None, node: int
     if not recording_file.exists():
         return row
     r = Recording.read(recording_file)
-    row["simulated_s"] = float(r.ticks[-1]) * 1e-9
+    row["simulated_s"] = float(r.ticks[-1]) * SECONDS_PER_TICK
     row["jump_m"] = float(r.jump.max())
     row["passes"] = float(r.iterations[1:].mean()) if len(r.iterations) > 1 else float("nan")
     try:

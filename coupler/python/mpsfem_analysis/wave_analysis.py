@@ -17,48 +17,46 @@ time it stands for (trapezoid weights), so a burst of short steps during a splas
 
 from __future__ import annotations
 
+import functools
+import json
 import math
+import subprocess
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+import tomli_w
+from mpsfem_launch.scene import FLUID_SOLVERS
 
 GRAVITY = 9.81
+# The theory's one owner is the solver's (fluid-mps/src/wave_theory.cpp, the depth rule in scene.cpp): asked here.
+FLUID = FLUID_SOLVERS["mps"][0]
+
+
+@functools.lru_cache(maxsize=256)
+def _ask_solver(*arguments: str) -> dict:
+    """`mpsfem-fluid wave-theory ARGUMENTS` read as JSON (wave_theory_report.hpp)."""
+    try:
+        done = subprocess.run([FLUID, "wave-theory", *arguments], capture_output=True, text=True, timeout=60)
+    except FileNotFoundError:
+        raise RuntimeError(f"wave theory: {FLUID} is not built (./mpsfem setup)") from None
+    if done.returncode != 0:
+        raise ValueError(done.stderr.strip() or f"{FLUID} wave-theory {' '.join(arguments)}: exit {done.returncode}")
+    return json.loads(done.stdout)
+
+
+def _theory(period: float, depth: float, height: float = 0.0, gravity: float = GRAVITY) -> dict:
+    return _ask_solver("--period", repr(float(period)), "--depth", repr(float(depth)), "--height", repr(float(height)),
+                       "--gravity", repr(float(gravity)))
 
 
 # ----------------------------------------------------------------------------------------------------------
-# Theory: dispersion relation, Biesel's transfer function, Stokes second order, the piston's wave at a gauge.
+# Theory (the solver's): dispersion relation, Biesel's transfer function, Stokes second order, the piston's wave.
 
 def wavenumber(period: float, depth: float, gravity: float = GRAVITY) -> float:
-    """k [1/m] with (2 pi / T)^2 = g k tanh(k d) (Newton, as fluid-mps/src/wave_theory.cpp)."""
-    if not (period > 0 and depth > 0):
-        raise ValueError("wavenumber: period and depth must be positive")
-    w = 2 * math.pi / period
-    k = max(w * w / gravity, w / math.sqrt(gravity * depth))
-    for _ in range(60):
-        t = math.tanh(k * depth)
-        step = (gravity * k * t - w * w) / (gravity * (t + k * depth * (1 - t * t)))
-        k -= step
-        if abs(step) < 1e-14 * k:
-            return k
-    raise RuntimeError("wavenumber: the dispersion relation did not converge")
-
-
-def biesel_height_per_stroke(kd: float) -> float:
-    """H / S of a piston of full stroke S: 4 sinh^2(kd) / (sinh 2kd + 2kd)."""
-    return 4 * math.sinh(kd) ** 2 / (math.sinh(2 * kd) + 2 * kd)
-
-
-def stokes_second_harmonic(height: float, kd: float, k: float) -> float:
-    """Amplitude of the bound second harmonic of a Stokes second-order wave, (k H^2 / 16)(3 coth^3 kd - coth kd)."""
-    c = 1 / math.tanh(kd)
-    return k * height**2 / 16 * (3 * c**3 - c)
-
-
-def group_speed(period: float, depth: float, gravity: float = GRAVITY) -> float:
-    """c_g = c/2 (1 + 2kd / sinh 2kd), c = w / k."""
-    k = wavenumber(period, depth, gravity)
-    kd = k * depth
-    return (2 * math.pi / period) / k * 0.5 * (1 + 2 * kd / math.sinh(2 * kd))
+    """k [1/m] with (2 pi / T)^2 = g k tanh(k d)."""
+    return _theory(period, depth, gravity=gravity)["wavenumber"]
 
 
 @dataclass
@@ -84,7 +82,8 @@ class PistonWave:
 
     which sharpens crests and flattens troughs. (A first-order paddle also makes a free second harmonic
     travelling at its own speed, which this theory leaves out; `second_order = true` in [wavemaker] is
-    Madsen's correction that suppresses it.)
+    Madsen's correction that suppresses it.) k, c, c_g, H/S, S and A2 are the solver's (`mpsfem-fluid
+    wave-theory`), asked once per wave.
     """
 
     height: float        # H [m], crest to trough
@@ -94,32 +93,41 @@ class PistonWave:
     gravity: float = GRAVITY
 
     @property
+    def _solved(self) -> dict:
+        return _theory(self.period, self.depth, self.height, self.gravity)
+
+    @property
     def omega(self) -> float:
         return 2 * math.pi / self.period
 
     @property
     def k(self) -> float:
-        return wavenumber(self.period, self.depth, self.gravity)
+        return self._solved["wavenumber"]
 
     @property
     def phase_speed(self) -> float:
-        return self.omega / self.k
+        return self._solved["phase_speed"]
 
     @property
     def group_speed(self) -> float:
-        return group_speed(self.period, self.depth, self.gravity)
+        return self._solved["group_speed"]
 
     @property
     def wavelength(self) -> float:
-        return 2 * math.pi / self.k
+        return self._solved["wavelength"]
+
+    @property
+    def height_per_stroke(self) -> float:
+        """Biesel's H / S: 4 sinh^2(kd) / (sinh 2kd + 2kd)."""
+        return self._solved["height_per_stroke"]
 
     @property
     def stroke(self) -> float:
-        return self.height / biesel_height_per_stroke(self.k * self.depth)
+        return self._solved["stroke"]
 
     @property
     def second_harmonic(self) -> float:
-        return stokes_second_harmonic(self.height, self.k * self.depth, self.k)
+        return self._solved["stokes_second_harmonic"]
 
     def envelope(self, t: np.ndarray) -> np.ndarray:
         ramp = self.ramp_periods * self.period
@@ -146,20 +154,20 @@ class PistonWave:
 
 
 def wave_from_case(case: dict) -> PistonWave | None:
-    """The [wavemaker] of a case (fluid-mps/CASE.md), with its default depth (the top of the highest water
-    block that touches the paddle and the bottom) and the case's gravity; None without a wavemaker."""
-    maker = case.get("wavemaker")
-    if not maker:
+    """The [wavemaker] of a case (fluid-mps/CASE.md) as the solver reads it: its depth (by default the top of the
+    highest water block that touches the paddle and the bottom) and the case's gravity; None without one."""
+    if not case.get("wavemaker"):
         return None
-    depth = maker.get("depth")
-    if depth is None:
-        tops = [b["y"][1] for b in case.get("water", {}).get("blocks", []) if b["x"][0] <= 0 and b["y"][0] <= 0]
-        if not tops:
-            raise ValueError("wavemaker.depth: no water block touches the paddle and the bottom")
-        depth = max(tops)
-    gravity = case.get("fluid", {}).get("gravity", [0.0, -GRAVITY])
-    return PistonWave(float(maker["height"]), float(maker["period"]), float(depth),
-                      float(maker.get("ramp_periods", 2)), float(math.hypot(*gravity)))
+    solved = _theory_of_case(tomli_w.dumps(case))
+    return PistonWave(solved["height"], solved["period"], solved["depth"], solved["ramp_periods"], solved["gravity"])
+
+
+@functools.lru_cache(maxsize=64)
+def _theory_of_case(case_text: str) -> dict:
+    with tempfile.TemporaryDirectory() as folder:
+        case_file = Path(folder) / "case.toml"
+        case_file.write_text(case_text)
+        return _ask_solver.__wrapped__("--case", str(case_file))
 
 
 # ----------------------------------------------------------------------------------------------------------

@@ -7,9 +7,11 @@ what one setting costs against another. This benchmark takes, for every case of 
 nearest --at among that case's runs (so each spacing's settings all start from the same particles), and
 resumes from it, for every time-step setting found in the study and every thread count asked, for --span
 simulated seconds, one run after the other. The state it starts from is kept in STUDY/states/<case>/ (`pack`
-carries it), so the benchmark can be run again on the same particles after the runs' own snapshots are gone (a
-finished run's pack keeps none). It prints, per run, the steps, ms per step, mean PPE iterations
-and wall seconds per simulated second (the whole process: start-up, reading the snapshot and writing its
+carries it; git does not: .gitignore), so the benchmark can be run again on the same particles after the runs' own
+snapshots are gone (a finished run's pack keeps none). Where a case has no state at all, neither kept nor in its
+runs, the benchmark makes one: it runs the case, with the setting of its cheapest run, from t = 0 to --at and keeps
+the last snapshot in STUDY/states/<case>/; that costs what the study's runs took per simulated second times --at
+(printed before it starts). It prints, per run, the steps, ms per step, mean PPE iterations and wall seconds per simulated second (the whole process: start-up, reading the snapshot and writing its
 output included; with a span of 0.1 s the start-up is a few per cent of the shortest run), and writes them to
 STUDY/wave_cost.json, from which `./mpsfem study waves` adds them to its table and plot.
 """
@@ -28,10 +30,12 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
+from mpsfem_launch.restart_point import complete_snapshots
+from mpsfem_launch.run import INTERRUPTED, run_case, say
+from mpsfem_launch.scene import ROOT
+from mpsfem_protocol import SECONDS_PER_TICK
+
 from .pack import STATES
-from .restart_point import SECONDS_PER_TICK, complete_snapshots
-from .run import INTERRUPTED, run_case, say
-from .scene import ROOT
 from .wave_study import COST_FILE, UNREADABLE, read_fluid, setting_variant
 
 def _study_runs(study: Path) -> dict[str, list[tuple[Path, dict, dict]]]:
@@ -44,6 +48,43 @@ def _study_runs(study: Path) -> dict[str, list[tuple[Path, dict, dict]]]:
             case = tomllib.load(f)
         runs.setdefault(folder.name.removesuffix(f"-{summary['setting']}"), []).append((folder, summary, case))
     return runs
+
+
+def _cheapest_run(runs: list[tuple[Path, dict, dict]]) -> tuple[Path, dict, dict]:
+    """The run with the least wall time per simulated second (its case variant makes a missing state)."""
+    def cost(run):
+        summary = run[1]
+        return summary["wall_s"] / summary["timed_s"] if summary.get("timed_s", 0) > 0 else math.inf
+    return min(runs, key=cost)
+
+
+def _make_state(kept: Path, runs: list[tuple[Path, dict, dict]], at: float) -> Path | None | int:
+    """Runs the case from t = 0 to `at` with its cheapest run's setting and keeps the last snapshot in kept/snapshots;
+    the snapshot's path, None when the run failed, INTERRUPTED when it was interrupted."""
+    folder, summary, case = _cheapest_run(runs)
+    per_simulated_s = summary["wall_s"] / summary["timed_s"] if summary.get("timed_s", 0) > 0 else math.nan
+    say(f"bench waves: {kept.name}: no state kept and no snapshot in its runs: making one, running it with "
+        f"{summary['setting']} from t = 0 to {at:g} s (expected about {per_simulated_s * at / 60:.0f} min of wall time "
+        f"at {folder.name}'s {per_simulated_s:.0f} s per simulated second); kept in {kept / 'snapshots'}")
+    work = kept / "making"
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    variant = setting_variant(case, f"{kept.name}-state", bool(summary["adaptive"]), float(summary["dt"]), at)
+    variant["fluid"]["output_every"] = 10**9  # no snapshot but the last step's
+    case_file = work / "case.toml"
+    case_file.write_bytes(tomli_w.dumps(variant).encode())
+    code = run_case(case_file, work / "run")
+    if code == INTERRUPTED:
+        return INTERRUPTED
+    made = complete_snapshots(work / "run")
+    if code != 0 or not made:
+        say(f"bench waves: {kept.name}: the run to t = {at:g} s failed (exit {code}); its output is in {work}")
+        return None
+    (kept / "snapshots").mkdir(parents=True, exist_ok=True)
+    snapshot = made[max(made)]
+    state = Path(shutil.move(snapshot, kept / "snapshots" / snapshot.name))
+    shutil.rmtree(work)
+    return state
 
 
 def _nearest_state(kept: Path, runs: list[tuple[Path, dict, dict]], at: float) -> tuple[Path, float, dict] | None:
@@ -132,10 +173,16 @@ def wave_cost(study: Path, at: float, span: float, threads: list[int]) -> int:
     settings = _settings(runs)
     rows = []
     for case_name, case_runs in runs.items():
-        state = _nearest_state(study / STATES / case_name, case_runs, at)
+        kept = study / STATES / case_name
+        state = _nearest_state(kept, case_runs, at)
         if state is None:
-            say(f"bench waves: {case_name}: no complete snapshot in its runs or its kept states; skipped")
-            continue
+            made = _make_state(kept, case_runs, at)
+            if made == INTERRUPTED:
+                say("bench waves: interrupted; nothing written")
+                return INTERRUPTED
+            if made is None:
+                continue
+            state = _nearest_state(kept, case_runs, at)
         snapshot, t0, case = state
         for setting in settings:
             for n in threads:
@@ -155,7 +202,9 @@ def wave_cost(study: Path, at: float, span: float, threads: list[int]) -> int:
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="mpsfem bench waves", description=__doc__.split("\n\n")[0])
     parser.add_argument("--study", type=Path, default=ROOT / "runs" / "study-waves", help="the wave study's folder")
-    parser.add_argument("--at", type=float, default=11.0, help="simulated time of the state to start from [s] (the study snapshot nearest it, per case)")
+    parser.add_argument("--at", type=float, default=11.0,
+                        help="simulated time of the state to start from [s]: the study snapshot nearest it, per case; a "
+                             "case with none is run from t = 0 to it first (its cost is printed; kept in STUDY/states/)")
     parser.add_argument("--span", type=float, default=0.1, help="simulated seconds per measured run")
     parser.add_argument("--threads", default="1,2", help="OpenMP thread counts, comma-separated")
     args = parser.parse_args(argv)

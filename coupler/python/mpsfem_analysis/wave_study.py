@@ -37,8 +37,9 @@ import h5py
 import numpy as np
 import tomli_w
 
-from .run import INTERRUPTED, run_case, say
-from .scene import ROOT
+from mpsfem_launch.run import INTERRUPTED, run_case, say
+from mpsfem_launch.scene import ROOT
+
 from .wave_analysis import (
     fit_harmonics,
     phase_drift_period,

@@ -1,4 +1,6 @@
-"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|study|bench|plot|pack ...`."""
+"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|study|bench|plot|pack ...`. Running a case and
+replaying a solver are the launcher's own; studies, plots, packing and the wave benchmark are mpsfem_analysis's,
+reached from here so that ./mpsfem has one command line."""
 
 from __future__ import annotations
 
@@ -6,19 +8,20 @@ import argparse
 import sys
 from pathlib import Path
 
+from mpsfem_analysis.pack import PackError, pack
+from mpsfem_analysis.plot import plot_run
+from mpsfem_analysis.study import DEFAULT_K, coupling_study
+from mpsfem_analysis.wave_study import DEFAULT_CASES, DEFAULT_DT, DEFAULT_GAUGE, DEFAULT_PAIR, wave_study
+
 from .bench import BENCHMARKS, run_benchmark
-from .pack import PackError, pack
-from .plot import plot_run
 from .replay import replay_structure
 from .run import run_case
-from .study import DEFAULT_K, coupling_study
-from .wave_study import DEFAULT_CASES, DEFAULT_DT, DEFAULT_GAUGE, DEFAULT_PAIR, wave_study
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="mpsfem")
     commands = parser.add_subparsers(dest="command", required=True)
-    run = commands.add_parser("run", help="run a case (no case: the built-in demo)")
+    run = commands.add_parser("run", help="run a case (no case: cases/small_wave_plate.toml, a coarse wave tank with a flexible plate)")
     run.add_argument("case", nargs="?", type=Path)
     run.add_argument("--output", type=Path, help="output folder (default: [run] output, or runs/<name>)")
     run.add_argument("--resume", action="store_true",

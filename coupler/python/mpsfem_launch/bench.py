@@ -5,7 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from . import wave_cost
+from mpsfem_analysis import wave_cost
+
 from .scene import BUILD
 
 PROGRAMS = {

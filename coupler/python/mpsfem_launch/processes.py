@@ -30,11 +30,16 @@ def solver_environment() -> dict[str, str]:
 
 class Process:
     """One participant: its output goes to logs/<role>.log; lines starting with
-    '@progress ' are handed to `on_progress` instead."""
+    '@progress ' are handed to `on_progress` instead. `program` names it in reports (the case's solver,
+    e.g. fem-beam; by default the program's file name)."""
 
-    def __init__(self, role: str, command: list[str], log: Path, on_progress: Callable[[str], None] | None = None):
+    def __init__(self, role: str, command: list[str], log: Path, on_progress: Callable[[str], None] | None = None,
+                 program: str | None = None):
         self.role = role
         self.command = command
+        self.program = program or Path(command[0]).name
+        # Set when the launcher itself signals the process: its death by that signal is then no fault of its own.
+        self.stopped_by_launcher = False
         self.log = log
         self.tail: deque[str] = deque(maxlen=12)
         log.parent.mkdir(parents=True, exist_ok=True)
@@ -74,12 +79,24 @@ class Process:
     def stop(self, grace_s: float = 2.0) -> None:
         if self.popen.poll() is not None:
             return
+        self.stopped_by_launcher = True
         self.popen.send_signal(signal.SIGTERM)
         try:
             self.popen.wait(timeout=grace_s)
         except subprocess.TimeoutExpired:
             self.popen.kill()
             self.popen.wait()
+
+    @property
+    def label(self) -> str:
+        return f"{self.role} ({self.program})"
+
+    def killed_by_signal(self) -> signal.Signals | None:
+        """The signal that ended the process from outside the launcher (a kill, a crash), or None."""
+        code = self.popen.returncode
+        if code is None or code >= 0 or self.stopped_by_launcher:
+            return None
+        return signal.Signals(-code)
 
     def describe_exit(self) -> str:
         code = self.popen.returncode

@@ -15,8 +15,7 @@ from pathlib import Path
 
 import h5py
 import numpy as np
-
-SECONDS_PER_TICK = 1e-9
+from mpsfem_protocol import SECONDS_PER_TICK
 
 
 def _ticks(file: Path, dataset: str) -> set[int]:

@@ -38,6 +38,9 @@ class Scene:
     coupled: bool
     fluid: list[str]
     structure: list[str] = field(default_factory=list)
+    # The solvers by the names the case gives them (fem-beam, mps, ...), for reports; None for an external one.
+    fluid_solver: str | None = None
+    structure_solver: str | None = None
 
 
 def _solver_command(case_path: Path, section: dict, name: str, known: dict[str, list[str]]) -> list[str]:
@@ -54,6 +57,11 @@ def _solver_command(case_path: Path, section: dict, name: str, known: dict[str, 
             f'{case_path}: {name}.solver: = "{solver}": expected one of {", ".join(sorted(known))}, or "external"'
         )
     return known[solver]
+
+
+def _solver_name(section: dict) -> str | None:
+    solver = section["solver"]
+    return None if solver == "external" else str(solver)
 
 
 def read_case_file(case_path: Path) -> dict:
@@ -91,4 +99,5 @@ def load_scene(case_path: Path, output: Path | None = None) -> Scene:
         if "structure" not in case:
             raise CaseError(f"{case_path}: structure: missing (a flexible body needs a structure solver)")
         structure = _solver_command(case_path, case["structure"], "structure", STRUCTURE_SOLVERS)
-    return Scene(case_path.resolve(), name, output, coupled, fluid, structure)
+    return Scene(case_path.resolve(), name, output, coupled, fluid, structure,
+                 _solver_name(case["fluid"]), _solver_name(case["structure"]) if coupled else None)

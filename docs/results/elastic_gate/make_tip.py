@@ -9,7 +9,6 @@ early held at its last value).
 """
 import argparse
 import pathlib
-import sys
 
 import matplotlib
 
@@ -17,9 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from mpsfem_analysis.compare_tip import write_tip_csv  # noqa: E402  (the free end as every figure reads it)
+
 HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-from compare_tip import write_tip_csv  # noqa: E402  (the free end as every figure reads it)
 
 REFERENCE = HERE.parents[2] / "cases" / "reference" / "elastic_gate"
 CODES = {

@@ -8,7 +8,6 @@ and prints the peak of x and its time against the codes' peaks and their mean.
 """
 import argparse
 import pathlib
-import sys
 
 import matplotlib
 
@@ -16,9 +15,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from mpsfem_analysis.compare_tip import write_tip_csv  # noqa: E402  (the free end as every figure reads it)
+
 HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-from compare_tip import write_tip_csv  # noqa: E402  (the free end as every figure reads it)
 
 REFERENCE = HERE.parents[2] / "cases" / "reference" / "elastic_obstacle"
 PREFIX = "sun_2019_dam_breaking_flow_impacting_an_elastic_plate_x_displacement_"

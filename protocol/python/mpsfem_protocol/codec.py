@@ -6,14 +6,32 @@ shortest msgpack form, floats as float64, float arrays as {"f64le": bin, "shape"
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import msgpack
 import numpy as np
 
 PROTOCOL_VERSION = 1
-SECONDS_PER_TICK = 1e-9
+# The tick's one definition, shared with the C++ protocol (which CMake generates from it).
+TIME_BASE_FILE = Path(__file__).resolve().parents[2] / "time_base.toml"
+
+
+def _ticks_per_second(file: Path) -> int:
+    try:
+        with open(file, "rb") as f:
+            value = tomllib.load(f)["ticks_per_second"]
+    except (OSError, tomllib.TOMLDecodeError, KeyError) as e:
+        raise RuntimeError(f"{file}: ticks_per_second: cannot read it ({e!r})") from None
+    if not (isinstance(value, int) and value > 0):
+        raise RuntimeError(f"{file}: ticks_per_second: = {value!r}: expected a positive integer")
+    return value
+
+
+TICKS_PER_SECOND = _ticks_per_second(TIME_BASE_FILE)
+SECONDS_PER_TICK = 1.0 / TICKS_PER_SECOND
 TYPES = ("HELLO", "CONFIG", "ADVANCE", "RESULT", "HEARTBEAT", "ABORT", "BYE")
 _ENVELOPE = ("data", "proto", "sender", "seq", "time", "type")
 _TIME = ("iter", "substep", "tick", "window")

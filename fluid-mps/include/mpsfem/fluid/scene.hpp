@@ -32,6 +32,10 @@ struct Scene {
 // read_time = false, [time] is left to the coupler (coupled runs get dt from CONFIG).
 Scene read_scene(cases::CaseFile& file, bool read_time = true);
 
+// Only what the wavemaker's theory needs: [tank], [water], [wavemaker] and [fluid] spacing and gravity (the other keys
+// of [fluid] are not checked), so that a case whose fluid is another program (solver = "external") is read too.
+Scene read_wavemaker_scene(cases::CaseFile& file);
+
 // Tank walls (with the bottom extended under a piston paddle), water blocks and bodies (water
 // inside a body is removed).
 Particles build_particles(const Scene& scene);

@@ -21,6 +21,8 @@ struct WallConditionModel {
   double re_facing;      // radius of the facing direction (the number-density radius)
   double re_wet;         // a solid particle with no fluid it sees within this radius is dry (the Laplacian radius)
   double facing_floor;   // |asymmetry| below this (in the units of the sum above) is no direction
+  double contact;        // a solid particle with a fluid particle it sees this close is in the water
+  double behind;         // a solid particle this far behind a wet face particle is wet with it
 };
 
 // Facing unit vector of every solid particle (zero for fluid particles and deep solid ones), and

@@ -35,6 +35,9 @@ struct PistonMotion {
 
 PistonMotion piston_motion(const WaveParameters& wave);
 
+// Group speed c_g = c/2 (1 + 2kd / sinh 2kd), c = w / k: the speed of the fade-in's front.
+double group_speed(double period, double depth, double gravity = 9.81);
+
 // Amplitude of the second harmonic of the surface elevation, (k H^2 / 16)(3 coth^3 kd - coth kd).
 double stokes_second_harmonic(double height, double kd, double wavenumber);
 

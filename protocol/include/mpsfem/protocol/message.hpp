@@ -6,12 +6,12 @@
 #include <string>
 #include <string_view>
 
+#include "mpsfem/protocol/time_base.hpp"  // kSecondsPerTick: integer time, one tick a nanosecond
 #include "mpsfem/protocol/value.hpp"
 
 namespace mpsfem::protocol {
 
 inline constexpr std::int64_t kProtocolVersion = 1;
-inline constexpr double kSecondsPerTick = 1e-9;  // integer time: one tick is a nanosecond
 
 enum class Type { Hello, Config, Advance, Result, Heartbeat, Abort, Bye };
 
