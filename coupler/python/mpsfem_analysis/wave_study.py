@@ -50,7 +50,8 @@ from .wave_analysis import (
 )
 
 DEFAULT_CASES = ("cases/wave_tank_dx0.015.toml", "cases/wave_tank_dx0.01.toml", "cases/wave_tank_dx0.0075.toml")
-DEFAULT_DT = ("fixed", "adaptive")
+# The paper's fixed step and the cases' own Courant-limited one (dt <= 1e-3 s): the trade the study measures.
+DEFAULT_DT = ("2e-4", "adaptive:0.001")
 DEFAULT_GAUGE = "gauge_3.5"
 DEFAULT_PAIR = ("gauge_3.0", "gauge_4.0")
 COST_FILE = "wave_cost.json"  # written by `./mpsfem bench waves` (wave_cost.py)
