@@ -1,5 +1,6 @@
 #include "mpsfem/structure/assembly.hpp"
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -44,7 +45,11 @@ LinearMatrices assemble_linear(const BeamModel& model) {
     const RayleighCoefficients& rayleigh = model.bodies[e.body].damping;
     scatter(k, dofs, ke);
     scatter(m, dofs, me);
-    scatter(c, dofs, rayleigh.mass * me + rayleigh.stiffness * ke);
+    // A corotational body's alpha2 part acts on its deformation rates (assemble_deformational_damping).
+    if (model.bodies[e.body].nonlinear)
+      scatter(c, dofs, rayleigh.mass * me);
+    else
+      scatter(c, dofs, rayleigh.mass * me + rayleigh.stiffness * ke);
   }
   const int n = model.dof_count();
   return {from_triplets(n, k), from_triplets(n, m), from_triplets(n, c)};
@@ -97,6 +102,50 @@ InternalForce assemble_internal_force(const BeamModel& model, const Eigen::Vecto
     if (element_tangent) element_tangent(index, ke);
   }
   return out;
+}
+
+namespace {
+bool deformationally_damped(const BeamModel& model, const BeamElement& e) {
+  const BodySpec& body = model.bodies[e.body];
+  return body.nonlinear && body.damping.stiffness != 0.0;
+}
+}  // namespace
+
+Eigen::VectorXd deformation_rate_offsets(const BeamModel& model, const DeformationRateStart& start) {
+  Eigen::VectorXd offsets = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(model.elements.size()));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.dof_count());
+  const Eigen::VectorXd& acceleration = start.acceleration ? *start.acceleration : zero;
+  for (std::size_t index = 0; index < model.elements.size(); ++index) {
+    const BeamElement& e = model.elements[index];
+    if (!deformationally_damped(model, e)) continue;
+    const auto dofs = element_dofs(e);
+    const CorotationalDeformation n = corotational_deformation(e.geometry, gather(start.displacement, dofs),
+                                                               gather(start.velocity, dofs), gather(acceleration, dofs));
+    offsets.segment<3>(3 * index) = -(start.a1 * n.deformation + start.a4 * n.rate + start.a5 * n.acceleration);
+  }
+  return offsets;
+}
+
+Eigen::VectorXd assemble_deformational_damping(const BeamModel& model, const Eigen::VectorXd& y,
+                                               const Eigen::VectorXd& offsets, double rate,
+                                               const ElementTangentSink& element_tangent) {
+  Eigen::VectorXd force = Eigen::VectorXd::Zero(model.dof_count());
+  for (std::size_t index = 0; index < model.elements.size(); ++index) {
+    const BeamElement& e = model.elements[index];
+    if (!deformationally_damped(model, e)) continue;
+    const auto dofs = element_dofs(e);
+    const CorotationalDamping r = corotational_damping(e.section, e.geometry, gather(y, dofs),
+                                                       offsets.segment<3>(3 * index), rate,
+                                                       model.bodies[e.body].damping.stiffness);
+    for (int i = 0; i < 6; ++i) force[dofs[i]] += r.force[i];
+    if (element_tangent) element_tangent(index, r.tangent);
+  }
+  return force;
+}
+
+bool has_deformational_damping(const BeamModel& model) {
+  return std::any_of(model.bodies.begin(), model.bodies.end(),
+                     [](const BodySpec& b) { return b.nonlinear && b.damping.stiffness != 0.0; });
 }
 
 InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y, bool with_tangent) {

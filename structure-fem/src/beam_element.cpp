@@ -82,48 +82,102 @@ Matrix6 projected_mass(double density, const Eigen::Matrix2d& projection, const 
   return T.transpose() * local * T;
 }
 
-CorotationalResponse corotational_response(const BeamSection& section, const ElementGeometry& geometry,
-                                           const Vector6& d) {
+namespace {
+
+// The corotational element's kinematics at global displacements d: the chord (length L,
+// direction (c, s)), the local deformations (stretch, end rotations relative to the chord)
+// and their variation B = d(stretch, theta1, theta2) / dd.
+struct CorotationalFrame {
+  double L0, L, c, s, stretch, theta1, theta2;
+  Vector6 r, z;  // d(stretch) = r.dd, d(rigid_rotation) = z.dd / L
+  Eigen::Matrix<double, 3, 6> B;
+};
+
+CorotationalFrame corotational_frame(const ElementGeometry& geometry, const Vector6& d) {
+  CorotationalFrame f;
   const Eigen::Vector2d reference_chord = geometry.end - geometry.start;
-  const double L0 = reference_chord.norm();
+  f.L0 = reference_chord.norm();
   const Eigen::Vector2d chord = reference_chord + Eigen::Vector2d(d[3] - d[0], d[4] - d[1]);
-  const double L = chord.norm();
-  const double c = chord.x() / L, s = chord.y() / L;
+  f.L = chord.norm();
+  f.c = chord.x() / f.L;
+  f.s = chord.y() / f.L;
 
   // Chord rotation relative to the reference chord, from the angle between the two vectors.
   const double rigid_rotation =
       std::atan2(reference_chord.x() * chord.y() - reference_chord.y() * chord.x(), reference_chord.dot(chord));
   // (L^2 - L0^2) / (L + L0) avoids cancellation in L - L0 for tiny stretches.
-  const double stretch = (chord.squaredNorm() - L0 * L0) / (L + L0);
-  const double theta1 = wrapped(d[2] - rigid_rotation);
-  const double theta2 = wrapped(d[5] - rigid_rotation);
+  f.stretch = (chord.squaredNorm() - f.L0 * f.L0) / (f.L + f.L0);
+  f.theta1 = wrapped(d[2] - rigid_rotation);
+  f.theta2 = wrapped(d[5] - rigid_rotation);
 
-  const double axial = section.EA / L0;
-  const double bending = section.EI / L0;
-  const double N = axial * stretch;
-  const double M1 = bending * (4 * theta1 + 2 * theta2);
-  const double M2 = bending * (2 * theta1 + 4 * theta2);
+  f.r << -f.c, -f.s, 0, f.c, f.s, 0;
+  f.z << f.s, -f.c, 0, -f.s, f.c, 0;
+  f.B.row(0) = f.r.transpose();
+  f.B.row(1) = -f.z.transpose() / f.L;
+  f.B.row(2) = -f.z.transpose() / f.L;
+  f.B(1, 2) += 1.0;
+  f.B(2, 5) += 1.0;
+  return f;
+}
 
-  // Variations: d(stretch) = r.dd, d(rigid_rotation) = z.dd / L.
-  Vector6 r, z;
-  r << -c, -s, 0, c, s, 0;
-  z << s, -c, 0, -s, c, 0;
-  Eigen::Matrix<double, 3, 6> B;
-  B.row(0) = r.transpose();
-  B.row(1) = -z.transpose() / L;
-  B.row(2) = -z.transpose() / L;
-  B(1, 2) += 1.0;
-  B(2, 5) += 1.0;
+// The local linear element's stiffness on (stretch, theta1, theta2).
+Eigen::Matrix3d local_deformation_stiffness(const BeamSection& section, double L0) {
+  const double axial = section.EA / L0, bending = section.EI / L0;
+  Eigen::Matrix3d k;
+  k << axial, 0, 0, 0, 4 * bending, 2 * bending, 0, 2 * bending, 4 * bending;
+  return k;
+}
 
-  Eigen::Matrix3d local_tangent;
-  local_tangent << axial, 0, 0, 0, 4 * bending, 2 * bending, 0, 2 * bending, 4 * bending;
+}  // namespace
+
+CorotationalResponse corotational_response(const BeamSection& section, const ElementGeometry& geometry,
+                                           const Vector6& d) {
+  const CorotationalFrame f = corotational_frame(geometry, d);
+  const double axial = section.EA / f.L0;
+  const double bending = section.EI / f.L0;
+  const double N = axial * f.stretch;
+  const double M1 = bending * (4 * f.theta1 + 2 * f.theta2);
+  const double M2 = bending * (2 * f.theta1 + 4 * f.theta2);
+  const Eigen::Matrix3d local_tangent = local_deformation_stiffness(section, f.L0);
+  const double L = f.L;
 
   CorotationalResponse out;
-  out.internal_force = B.transpose() * Eigen::Vector3d(N, M1, M2);
+  out.internal_force = f.B.transpose() * Eigen::Vector3d(N, M1, M2);
   // Material part plus the geometric part from the variation of r, z and 1/L.
-  out.tangent = B.transpose() * local_tangent * B + (N / L) * z * z.transpose() +
-                ((M1 + M2) / (L * L)) * (r * z.transpose() + z * r.transpose());
-  out.strain_energy = 0.5 * N * stretch + 0.5 * (M1 * theta1 + M2 * theta2);
+  out.tangent = f.B.transpose() * local_tangent * f.B + (N / L) * f.z * f.z.transpose() +
+                ((M1 + M2) / (L * L)) * (f.r * f.z.transpose() + f.z * f.r.transpose());
+  out.strain_energy = 0.5 * N * f.stretch + 0.5 * (M1 * f.theta1 + M2 * f.theta2);
+  return out;
+}
+
+CorotationalDeformation corotational_deformation(const ElementGeometry& geometry, const Vector6& d, const Vector6& v,
+                                                 const Vector6& a) {
+  const CorotationalFrame f = corotational_frame(geometry, d);
+  // d(B v)/dd at fixed v: the stretch direction turns with the chord; the chord's rate of
+  // rotation z.v / L turns with the chord and changes with its length.
+  const double L = f.L, rv = f.r.dot(v), zv = f.z.dot(v);
+  Eigen::Matrix<double, 3, 6> H;
+  H.row(0) = (zv / L) * f.z.transpose();
+  H.row(1) = (rv * f.z.transpose() + zv * f.r.transpose()) / (L * L);
+  H.row(2) = H.row(1);
+  CorotationalDeformation out;
+  out.deformation = {f.stretch, f.theta1, f.theta2};
+  out.rate = f.B * v;
+  out.acceleration = f.B * a + H * v;
+  return out;
+}
+
+CorotationalDamping corotational_damping(const BeamSection& section, const ElementGeometry& geometry,
+                                         const Vector6& d, const Eigen::Vector3d& offset, double rate, double alpha2) {
+  const CorotationalFrame f = corotational_frame(geometry, d);
+  const Eigen::Matrix3d damping = alpha2 * local_deformation_stiffness(section, f.L0);
+  const Eigen::Vector3d stress = damping * (rate * Eigen::Vector3d(f.stretch, f.theta1, f.theta2) + offset);
+  const double L = f.L;
+  CorotationalDamping out;
+  out.force = f.B.transpose() * stress;
+  // rate * B^T alpha2 D B plus the variation of B^T at fixed local stress (as in corotational_response).
+  out.tangent = rate * (f.B.transpose() * damping * f.B) + (stress[0] / L) * f.z * f.z.transpose() +
+                ((stress[1] + stress[2]) / (L * L)) * (f.r * f.z.transpose() + f.z * f.r.transpose());
   return out;
 }
 

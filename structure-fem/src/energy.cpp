@@ -8,6 +8,8 @@ EnergyAccount::EnergyAccount(const StructuralSystem& system, const DynamicState&
   measure(initial);
   initial_energy_ = energies_.kinetic + energies_.strain;
   if (system_.has_added_mass()) previous_stabilisation_ = -(system_.added_mass() * initial.acceleration);
+  if (system_.has_deformational_damping())
+    previous_damping_ = system_.deformational_damping_at(initial.displacement, initial.velocity);
 }
 
 void EnergyAccount::measure(const DynamicState& state) {
@@ -15,10 +17,17 @@ void EnergyAccount::measure(const DynamicState& state) {
   energies_.strain = system_.internal_force(state.displacement, false).strain_energy;
 }
 
-void EnergyAccount::record(const DynamicState& now, const Eigen::VectorXd& force, const Eigen::VectorXd* compensation) {
+void EnergyAccount::record(const DynamicState& now, const Eigen::VectorXd& force, const Eigen::VectorXd* compensation,
+                           const Eigen::VectorXd* damping_force) {
   const Eigen::VectorXd increment = now.displacement - previous_.displacement;
   energies_.external += 0.5 * increment.dot(previous_force_ + force);
   energies_.damping += 0.5 * increment.dot(system_.damping() * (previous_.velocity + now.velocity));
+  if (system_.has_deformational_damping()) {
+    Eigen::VectorXd damping =
+        damping_force ? *damping_force : system_.deformational_damping_at(now.displacement, now.velocity);
+    energies_.damping += 0.5 * increment.dot(previous_damping_ + damping);
+    previous_damping_ = std::move(damping);
+  }
   if (system_.has_added_mass()) {
     Eigen::VectorXd stabilisation =
         -(system_.added_mass() * (now.acceleration - (compensation ? *compensation : previous_.acceleration)));

@@ -45,8 +45,9 @@ DynamicState initial_state(const StructuralSystem& system, Eigen::VectorXd displ
                            const Eigen::VectorXd& force) {
   SparseCholesky mass;
   mass.factorize(inertia_mass(system));
-  const Eigen::VectorXd unbalanced =
+  Eigen::VectorXd unbalanced =
       force - system.internal_force(displacement, false).force - system.damping() * velocity;
+  if (system.has_deformational_damping()) unbalanced -= system.deformational_damping_at(displacement, velocity);
   Eigen::VectorXd acceleration = mass.solve(unbalanced);
   return {std::move(displacement), std::move(velocity), std::move(acceleration)};
 }
@@ -58,6 +59,14 @@ Newmark::Newmark(const StructuralSystem& system, double dt, DynamicState initial
   if (!(parameters.beta > 0.0) || !(parameters.gamma > 0.0))
     throw std::invalid_argument("Newmark beta and gamma must be positive");
   set_dt(dt);
+  if (system_.has_deformational_damping())
+    damping_force_ = system_.deformational_damping_at(state_.displacement, state_.velocity);
+}
+
+void Newmark::set_state(DynamicState state) {
+  state_ = std::move(state);
+  if (system_.has_deformational_damping())
+    damping_force_ = system_.deformational_damping_at(state_.displacement, state_.velocity);
 }
 
 void Newmark::set_dt(double dt) {
@@ -104,25 +113,45 @@ Eigen::VectorXd Newmark::stabilised_load(const Eigen::VectorXd& force, const Eig
 
 StepReport Newmark::step_newton(const Eigen::VectorXd& force) {
   // Unknown y; a(y), v(y) follow from the Newmark relations, so the residual
-  // R(y) = F + history - (a0 M + a1 C) y - f_int(y) has Jacobian -(K_t + a0 M + a1 C)
-  // (M + M_a for M, and F + M_a a_n for F, with an added mass).
-  const Eigen::VectorXd inertia_rhs = force + history_force(coefficients_);
+  // R(y) = F + history - (a0 M + a1 C) y - g(y) - f_int(y) has Jacobian -(K_t + a0 M + a1 C + dg/dy)
+  // (M + M_a for M, and F + M_a a_n for F, with an added mass). g: the deformational damping of
+  // corotational bodies, on the Newmark rates of the element deformations over this step,
+  // a1 (e(y) - e_n) - a4 edot_n - a5 eddot_n (StructuralSystem::deformational_damping), which
+  // vanish for a rigid increment: objective over the step, not only in the limit dt -> 0.
+  const NewmarkCoefficients& k = coefficients_;
+  const Eigen::VectorXd inertia_rhs = force + history_force(k);
+  const bool deformational_damping = system_.has_deformational_damping();
+  const Eigen::VectorXd offsets =
+      deformational_damping ? system_.deformation_rate_offsets(state_.displacement, state_.velocity,
+                                                               &state_.acceleration, k.a1, k.a4, k.a5)
+                            : Eigen::VectorXd();
   Eigen::VectorXd y = state_.displacement;
   double correction = std::numeric_limits<double>::infinity();
   StepReport report;
   for (report.iterations = 0;; ++report.iterations) {
     const InternalForce internal = system_.internal_force(y, true);
     const Eigen::VectorXd inertia = inertia_damping_ * y;
-    const Eigen::VectorXd residual = inertia_rhs - inertia - internal.force;
-    // inertia_rhs - force - inertia = -(M a + C v) at the current iterate.
-    const double scale = std::max({force.norm(), internal.force.norm(), (inertia_rhs - force - inertia).norm()});
+    Eigen::VectorXd residual = inertia_rhs - inertia - internal.force;
+    // inertia_rhs - force - inertia = -(M a + C v) at the current iterate (- g too, with one).
+    double scale;
+    SparseMatrix damping_tangent;
+    if (deformational_damping) {
+      const Eigen::VectorXd g = system_.deformational_damping(y, offsets, k.a1, &damping_tangent);
+      residual -= g;
+      scale = std::max({force.norm(), internal.force.norm(), (inertia_rhs - force - inertia - g).norm()});
+    } else {
+      scale = std::max({force.norm(), internal.force.norm(), (inertia_rhs - force - inertia).norm()});
+    }
     report.residual = scale > 0.0 ? residual.norm() / scale : 0.0;
     if (newton_.converged(report.residual, correction, y.norm())) {
       update_rates(y);
+      if (deformational_damping) damping_force_ = system_.deformational_damping(y, offsets, k.a1, nullptr);
       return report;
     }
     if (report.iterations == newton_.max_iterations) break;
-    factor_.factorize(effective_tangent(internal.tangent, inertia_damping_));
+    SparseMatrix tangent = effective_tangent(internal.tangent, inertia_damping_);
+    if (deformational_damping) tangent = effective_tangent(std::move(tangent), damping_tangent);
+    factor_.factorize(tangent);
     const Eigen::VectorXd delta = factor_.solve(residual);
     correction = delta.norm();
     y += delta;

@@ -44,7 +44,8 @@ StepReport StructureSolver::advance(double dt, const Eigen::VectorXd& external, 
   }
   const Eigen::VectorXd* with = compensation ? &*compensation : nullptr;
   const StepReport report = integrator_->step(force, with);
-  energy_->record(integrator_->state(), force, with);
+  energy_->record(integrator_->state(), force, with,
+                  system_.has_deformational_damping() ? &integrator_->damping_force() : nullptr);
   return report;
 }
 

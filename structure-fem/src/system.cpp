@@ -21,6 +21,17 @@ InternalForce StructuralSystem::internal_force(const Eigen::VectorXd& y, bool wi
   return out;
 }
 
+Eigen::VectorXd StructuralSystem::deformation_rate_offsets(const Eigen::VectorXd&, const Eigen::VectorXd&,
+                                                           const Eigen::VectorXd*, double, double, double) const {
+  return {};
+}
+
+Eigen::VectorXd StructuralSystem::deformational_damping(const Eigen::VectorXd&, const Eigen::VectorXd&, double,
+                                                        SparseMatrix* tangent) const {
+  if (tangent) *tangent = SparseMatrix(size(), size());
+  return Eigen::VectorXd::Zero(size());
+}
+
 LinearSystem::LinearSystem(SparseMatrix mass, SparseMatrix damping, SparseMatrix stiffness, SparseMatrix added_mass)
     : mass_(std::move(mass)), damping_(std::move(damping)), stiffness_(std::move(stiffness)) {
   if (added_mass.size() == 0) added_mass.resize(mass_.rows(), mass_.cols());
@@ -37,6 +48,7 @@ BeamSystem::BeamSystem(const BeamModel& model) : model_(model), basis_(constrain
   added_mass_ = model_.has_added_mass() ? reduced(basis_, assemble_added_mass(model_))
                                         : SparseMatrix(basis_.cols(), basis_.cols());
   if (!model_.nonlinear()) return;
+  deformational_damping_ = structure::has_deformational_damping(model_);
 
   // Each full dof is blocked or the multiple weight * (one free column) of the basis.
   const SparseMatrix& T = basis_;
@@ -68,25 +80,42 @@ BeamSystem::BeamSystem(const BeamModel& model) : model_(model), basis_(constrain
       }
 }
 
+ElementTangentSink BeamSystem::tangent_sink(SparseMatrix& tangent) const {
+  tangent = stiffness_;
+  tangent.coeffs().setZero();
+  double* values = tangent.valuePtr();
+  return [this, values](std::size_t e, const Matrix6& ke) {
+    const int* slot = tangent_slot_.data() + 36 * e;
+    const double* weight = tangent_weight_.data() + 36 * e;
+    for (int k = 0; k < 36; ++k)
+      if (slot[k] >= 0) values[slot[k]] += weight[k] * ke.data()[k];
+  };
+}
+
 InternalForce BeamSystem::internal_force(const Eigen::VectorXd& y, bool with_tangent) const {
   if (!nonlinear()) return StructuralSystem::internal_force(y, with_tangent);
   InternalForce out;
   ElementTangentSink sink;
-  if (with_tangent) {
-    out.tangent = stiffness_;
-    out.tangent.coeffs().setZero();
-    double* values = out.tangent.valuePtr();
-    sink = [this, values](std::size_t e, const Matrix6& ke) {
-      const int* slot = tangent_slot_.data() + 36 * e;
-      const double* weight = tangent_weight_.data() + 36 * e;
-      for (int k = 0; k < 36; ++k)
-        if (slot[k] >= 0) values[slot[k]] += weight[k] * ke.data()[k];
-    };
-  }
+  if (with_tangent) sink = tangent_sink(out.tangent);
   const InternalForce full = assemble_internal_force(model_, expand(y), sink);
   out.force = restrict(full.force);
   out.strain_energy = full.strain_energy;
   return out;
+}
+
+Eigen::VectorXd BeamSystem::deformation_rate_offsets(const Eigen::VectorXd& y, const Eigen::VectorXd& v,
+                                                     const Eigen::VectorXd* a, double a1, double a4, double a5) const {
+  if (!deformational_damping_) return StructuralSystem::deformation_rate_offsets(y, v, a, a1, a4, a5);
+  const Eigen::VectorXd full_a = a ? expand(*a) : Eigen::VectorXd();
+  return structure::deformation_rate_offsets(model_, {expand(y), expand(v), a ? &full_a : nullptr, a1, a4, a5});
+}
+
+Eigen::VectorXd BeamSystem::deformational_damping(const Eigen::VectorXd& y, const Eigen::VectorXd& offsets,
+                                                  double rate, SparseMatrix* tangent) const {
+  if (!deformational_damping_) return StructuralSystem::deformational_damping(y, offsets, rate, tangent);
+  ElementTangentSink sink;
+  if (tangent) sink = tangent_sink(*tangent);
+  return restrict(assemble_deformational_damping(model_, expand(y), offsets, rate, sink));
 }
 
 }  // namespace mpsfem::structure

@@ -17,7 +17,9 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 struct LinearMatrices {
   SparseMatrix stiffness;
   SparseMatrix mass;
-  SparseMatrix damping;  // per body: alpha1 M_body + alpha2 K_body
+  // per body: alpha1 M_body + alpha2 K_body; alpha1 M_body alone for a corotational body, whose
+  // alpha2 part is the deformational damping force (assemble_deformational_damping)
+  SparseMatrix damping;
 };
 LinearMatrices assemble_linear(const BeamModel& model);
 
@@ -39,6 +41,25 @@ InternalForce assemble_internal_force(const BeamModel& model, const Eigen::Vecto
 using ElementTangentSink = std::function<void(std::size_t, const Matrix6&)>;
 InternalForce assemble_internal_force(const BeamModel& model, const Eigen::VectorXd& y,
                                       const ElementTangentSink& element_tangent);
+
+// The stiffness-proportional damping of the corotational bodies (corotational_damping: it acts
+// on the rates of the elements' local deformations e, so a rigid motion is not damped).
+// Per element, the rates are edot(y) = rate * e(y) + offset; the offsets (3 per element, element
+// order) of a Newmark step from (y_n, v_n, a_n) are -(a1 e_n + a4 edot_n + a5 eddot_n), and
+// a1 = a5 = 0, a4 = -1 give the rates B v at the state (y_n, v_n) itself.
+struct DeformationRateStart {
+  const Eigen::VectorXd& displacement;
+  const Eigen::VectorXd& velocity;
+  const Eigen::VectorXd* acceleration;  // may be null when a5 = 0
+  double a1, a4, a5;
+};
+Eigen::VectorXd deformation_rate_offsets(const BeamModel& model, const DeformationRateStart& start);
+// The damping force at full displacement y; `element_tangent` (when given) gets each element's
+// derivative in y at fixed offsets. Zero where no corotational body has alpha2 != 0.
+Eigen::VectorXd assemble_deformational_damping(const BeamModel& model, const Eigen::VectorXd& y,
+                                               const Eigen::VectorXd& offsets, double rate,
+                                               const ElementTangentSink& element_tangent);
+bool has_deformational_damping(const BeamModel& model);  // some corotational body has alpha2 != 0
 
 // Columns span the admissible displacements: one unit column per free dof; a roller's
 // u, v share one column, the unit tangent (-n_y, n_x) of its blocked normal n.

@@ -45,4 +45,27 @@ struct CorotationalResponse {
 CorotationalResponse corotational_response(const BeamSection& section, const ElementGeometry& geometry,
                                            const Vector6& d);
 
+// Stiffness-proportional (alpha2) Rayleigh damping of a corotational element acts on the rates
+// of its local deformations e = (stretch, theta1, theta2) alone, through the local linear
+// element's stiffness D on e: force = B^T alpha2 D edot, B(d) = de / dd. A rigid motion
+// (translation, or rotation at any angle) leaves e unchanged and is not damped.
+//
+// At a state (d, v, a): e, its rate B v and its second rate B a + (dB/dt) v.
+struct CorotationalDeformation {
+  Eigen::Vector3d deformation, rate, acceleration;
+};
+CorotationalDeformation corotational_deformation(const ElementGeometry& geometry, const Vector6& d, const Vector6& v,
+                                                 const Vector6& a);
+// The damping force at d for the rates edot = rate * e(d) + offset (a time step's Newmark rates
+// of e, a1 e(d) - a1 e_n - a4 edot_n - a5 eddot_n, vanish for a rigid increment from d_n; rate 0 and
+// offset B v give the rates at a state), and its derivative in d at fixed offset:
+// rate B^T alpha2 D B + the variation of B^T at fixed local forces (symmetric).
+// At d = 0, force = alpha2 linear_stiffness v for the rates at a state.
+struct CorotationalDamping {
+  Vector6 force;
+  Matrix6 tangent;
+};
+CorotationalDamping corotational_damping(const BeamSection& section, const ElementGeometry& geometry,
+                                         const Vector6& d, const Eigen::Vector3d& offset, double rate, double alpha2);
+
 }  // namespace mpsfem::structure

@@ -2,7 +2,11 @@
 // - initial energy stays zero. Work and dissipation per step use the trapezoidal
 // averages dy.(F_t + F_t+dt)/2 and dy.C(v_t + v_t+dt)/2, with which the balance is
 // exact for a linear system under average-acceleration Newmark (beta 1/4, gamma 1/2);
-// other parameters show their algorithmic dissipation in balance_error().
+// other parameters show their algorithmic dissipation in balance_error(). The deformational
+// damping g of corotational bodies is booked as dy.(g_t + g_t+dt)/2 with the g of the steps'
+// equations (Newmark::damping_force); at the first state, and after a resume, g at the state
+// (its rates B v), so a resumed run's damping figure can differ from the uninterrupted run's in
+// the last digits (its motion does not: the steps depend on the state alone).
 // The account is of the physical structure: kinetic energy uses M alone, never the
 // added-mass stabilisation M_a. Its net force on the structure, S_n = -M_a (a_n - a_n-1)
 // (M a_n + C v_n + f_int = F_n + S_n; a_-1 = 0), is booked as `stabilisation` work, so
@@ -31,8 +35,10 @@ class EnergyAccount {
 
   // Books the step from the previous state (the last one recorded) to `now` under `force` at its end.
   // With an added mass, `compensation` is the acceleration the step compensated with (default: the
-  // previous state's), so S = -M_a (a_now - compensation).
-  void record(const DynamicState& now, const Eigen::VectorXd& force, const Eigen::VectorXd* compensation = nullptr);
+  // previous state's), so S = -M_a (a_now - compensation). `damping_force`: the deformational
+  // damping g in the step's equation at `now` (Newmark::damping_force(); default: g at the state).
+  void record(const DynamicState& now, const Eigen::VectorXd& force, const Eigen::VectorXd* compensation = nullptr,
+              const Eigen::VectorXd* damping_force = nullptr);
 
   // A resumed run: the account as it stood at the restart point, whose state and force the
   // constructor took; `stabilisation_force` is S there (zero without an added mass).
@@ -52,6 +58,7 @@ class EnergyAccount {
   DynamicState previous_;
   Eigen::VectorXd previous_force_;
   Eigen::VectorXd previous_stabilisation_;  // S at the previous state (added mass only)
+  Eigen::VectorXd previous_damping_;        // g at the previous state (deformational damping only)
   Energies energies_;
   double initial_energy_ = 0.0;
 };

@@ -1,6 +1,7 @@
 // Newmark-beta time integration in effective-stiffness form (MPS-FEM paper, sec. 2.2).
 // Linear systems factorise Kbar = K + a0 M + a1 C once per dt and reuse it; nonlinear
-// systems run Newton iterations on the dynamic residual inside every step.
+// systems run Newton iterations on the dynamic residual inside every step, with the
+// deformational damping g(y, v) of corotational bodies (StructuralSystem) in it.
 // With an added-mass stabilisation M_a (StructuralSystem::added_mass) every step solves
 // (M + M_a) a_n+1 + C v_n+1 + f_int(y_n+1) = F_n+1 + M_a a_n: M + M_a replaces M in Kbar
 // and in the history force, and M_a a_n (a_n the last computed acceleration) joins the load.
@@ -24,7 +25,7 @@ struct NewmarkCoefficients {
   double a0, a1, a2, a3, a4, a5, a6, a7;
 };
 
-// Newton stops when ||R||_2 <= tolerance * max(||F||_2, ||f_int||_2, ||M a + C v||_2), R the
+// Newton stops when ||R||_2 <= tolerance * max(||F||_2, ||f_int||_2, ||M a + C v + g||_2), R the
 // residual of the step's equation of motion (or when all of them are zero), or when the
 // last correction is below tolerance * ||y||_2: at tiny amplitudes the round-off of the
 // axial force, EA * eps, can exceed tolerance times the load, and Newton stagnates there.
@@ -64,7 +65,12 @@ class Newmark {
   void set_dt(double dt);
   // Continues from an earlier state (a repeated coupling window returns to its start). The step
   // size and Kbar stay: they depend on dt alone, and Newton refactorises its tangent every iteration.
-  void set_state(DynamicState state) { state_ = std::move(state); }
+  void set_state(DynamicState state);
+
+  // The deformational damping force g (StructuralSystem) in the equation of motion at the current
+  // state: that of the last step (its rates over the step), or g at a state given by the
+  // constructor or set_state (the rates B v). Empty without deformational damping.
+  const Eigen::VectorXd& damping_force() const { return damping_force_; }
 
   // The end-of-step acceleration that the Newmark relations turn into the end-of-step `velocity`.
   Eigen::VectorXd acceleration_reaching(const Eigen::VectorXd& velocity) const {
@@ -88,6 +94,7 @@ class Newmark {
   SparseMatrix inertia_damping_;  // a0 (M + M_a) + a1 C
   SparseCholesky factor_;         // of Kbar (linear systems)
   DynamicState state_;
+  Eigen::VectorXd damping_force_;
 };
 
 }  // namespace mpsfem::structure
