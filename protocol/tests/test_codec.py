@@ -58,3 +58,22 @@ def test_oversized_message_is_rejected_naming_the_limit():
     with pytest.raises(ProtocolError) as error:
         decode(payload, max_bytes=len(payload) - 1)
     assert error.value.field == "message" and "exceed the limit" in str(error.value)
+
+
+def test_require_names_the_field_it_rejects():
+    from mpsfem_protocol import require
+
+    data = {"force": np.zeros((4, 3)), "dt": 0.01, "name": "x"}
+    assert require(data, "force", (4, 3)).shape == (4, 3)
+    assert require(data, "dt", kind=float) == 0.01
+    for args, message in (((data, "velocity"), "data.velocity: missing"),
+                          ((data, "force", (5, 3)), "data.force: shape [4, 3]: expected [5, 3]"),
+                          ((data, "name", (1,)), "data.name: expected a float array"),
+                          ((data, "name"), None)):
+        if message is None:
+            assert require(*args) == "x"
+            continue
+        with pytest.raises(ProtocolError, match=message.replace("[", r"\[").replace("]", r"\]")):
+            require(*args)
+    with pytest.raises(ProtocolError, match="data.name: expected float"):
+        require(data, "name", kind=float)

@@ -30,7 +30,7 @@ import tomllib
 
 import numpy as np
 
-from mpsfem_protocol import Message, Participant, ProtocolError, StepFailed, serve
+from mpsfem_protocol import Message, Participant, ProtocolError, StepFailed, require, serve
 
 
 def interface_points(case: dict, spacing: float):
@@ -97,7 +97,7 @@ def main() -> int:
 
     def configure(config: Message) -> None:
         nonlocal dt
-        dt = float(config.data["dt"])
+        dt = float(require(config.data, "dt", kind=float))
         if config.data.get("start_ticks", 0) > 0:
             raise ProtocolError("data.start_ticks", "cannot resume: the fake fluid keeps no restart state")
 
@@ -119,9 +119,9 @@ def main() -> int:
             participant.send_raw(b"\xc1 this is not msgpack")
         if (message.time.window, window_pass) in fail_passes and message.time.substep == 2:
             raise StepFailed(f"fake fluid: told to fail pass {window_pass} of window {message.time.window}")
-        y = message.data["position"][:, 1]
+        y = require(message.data, "position", (len(position), 2))[:, 1]
         t = message.time.seconds
-        v = message.data["velocity"][:, 1]
+        v = require(message.data, "velocity", (len(position), 2))[:, 1]
         acceleration = (v - last_velocity) / dt
         last_velocity = v.copy()
         pressure = (mean + p0 * math.sin(2.0 * math.pi * frequency * t) + stiffness * (reference_y - y)

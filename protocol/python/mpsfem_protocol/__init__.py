@@ -13,6 +13,7 @@ from .codec import (
     Time,
     decode,
     encode,
+    require,
 )
 from .participant import Participant, PeerLost, StepFailed, serve
 
@@ -28,5 +29,6 @@ __all__ = [
     "Time",
     "decode",
     "encode",
+    "require",
     "serve",
 ]

@@ -228,3 +228,22 @@ def decode(payload: bytes, max_bytes: int = 1 << 30, max_depth: int = 16) -> Mes
         raise ProtocolError(f"time.{next(iter(parts))}", "unknown field")
     data = {k: _data_value(v, _join("data", k), 2, max_depth) for k, v in _as_map(fields["data"], "data").items()}
     return Message(kind, seq, fields["sender"], Time(**time_values), data)
+
+
+def require(data: dict[str, Any], name: str, shape: tuple[int, ...] | None = None, kind: type | None = None) -> Any:
+    """`data[name]` of a received message, or a ProtocolError naming `data.NAME` when it is missing, is not a float
+    array of `shape` (when given) or not of `kind` (when given; an int passes for a float), like the C++ Reader."""
+    path = f"data.{name}"
+    if name not in data:
+        raise ProtocolError(path, "missing")
+    value = data[name]
+    if shape is not None:
+        if not isinstance(value, np.ndarray):
+            raise ProtocolError(path, "expected a float array")
+        if tuple(value.shape) != tuple(shape):
+            raise ProtocolError(path, f"shape {list(value.shape)}: expected {list(shape)}")
+    if kind is not None:
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) if kind is float else isinstance(value, kind)
+        if not ok:
+            raise ProtocolError(path, f"expected {kind.__name__}")
+    return value
