@@ -1,6 +1,7 @@
-"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|study|bench|plot|pack ...`. Running a case and
-replaying a solver are the launcher's own; studies, plots, packing and the wave benchmark are mpsfem_analysis's,
-reached from here so that ./mpsfem has one command line."""
+"""Entry point behind ./mpsfem: `python -m mpsfem_launch run|replay|study|bench|plot|pack|conformance ...`. Running a
+case and replaying a solver are the launcher's own; studies, plots, packing and the wave benchmark are
+mpsfem_analysis's, the conformance suite mpsfem_conformance's, reached from here so that ./mpsfem has one command
+line."""
 
 from __future__ import annotations
 
@@ -14,7 +15,8 @@ from mpsfem_analysis.study import DEFAULT_K, coupling_study
 from mpsfem_analysis.wave_study import DEFAULT_CASES, DEFAULT_DT, DEFAULT_GAUGE, DEFAULT_PAIR, wave_study
 
 from .bench import BENCHMARKS, run_benchmark
-from .replay import replay_structure
+from .replay_fluid import replay_fluid
+from .replay_structure import replay_structure
 from .run import run_case
 
 
@@ -30,13 +32,22 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", dest="overrides",
                      help="run a variant of the case with this value (repeatable; array entries by index, e.g. "
                           "bodies.0.flexible=false); the variant goes to OUTPUT/case.toml, so --output is required")
+    conformance = commands.add_parser(
+        "conformance", add_help=False, help="check a participant against protocol/SPEC.md, the suite playing the "
+        "coupler: conformance structure|fluid [--case FILE] [--no-repeat] -- CMD ... (conformance -h: the options)")
+    conformance.add_argument("args", nargs=argparse.REMAINDER)
     bench = commands.add_parser("bench", help="benchmarks that print figures")
     bench.add_argument("what", choices=sorted(BENCHMARKS))
     bench.add_argument("args", nargs=argparse.REMAINDER)
     replay = commands.add_parser("replay", help="run one solver alone on a run's recorded interface data")
-    replay.add_argument("solver", choices=["structure"])
+    replay.add_argument("solver", choices=["structure", "fluid"],
+                        help="structure: on the recorded loads; fluid: driven by the recorded structure motion")
     replay.add_argument("run", type=Path, help="the output folder of a coupled run")
-    replay.add_argument("--output", type=Path, help="folder for the replay's output (default: RUN/replay)")
+    replay.add_argument("--output", type=Path,
+                        help="folder for the replay's output (default: RUN/replay, the fluid's RUN/replay-fluid)")
+    replay.add_argument("--tolerance", type=float,
+                        help="the largest difference allowed, relative to the field's largest recorded value "
+                             "(default: fluid 0, bit for bit; structure 1e-9)")
     study = commands.add_parser("study", help="measure a speed-accuracy trade over several runs (resumable)")
     study.add_argument("what", choices=["coupling", "waves"])
     study.add_argument("case", nargs="?", type=Path, help="coupling: a coupled case (default: the demo)")
@@ -58,6 +69,10 @@ def main(argv: list[str] | None = None) -> int:
                                              "need (HDF5 deflated, only the restart snapshot), to keep in the repository")
     packing.add_argument("source", type=Path, help="a run's output folder or a study folder")
     packing.add_argument("dest", type=Path, help="where the copy goes (created)")
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["conformance"]:  # its own command line (options, then -- CMD ...)
+        from mpsfem_conformance.__main__ import main as conformance
+        return conformance(argv[1:])
     args = parser.parse_args(argv)
     if args.command == "pack":
         try:
@@ -81,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         ks = [int(k) for k in args.k.split(",")]
         return coupling_study(args.case, ks, args.output.resolve() if args.output else None, args.end)
     if args.command == "replay":
-        return replay_structure(args.run.resolve(), args.output.resolve() if args.output else None)
+        replayer = replay_fluid if args.solver == "fluid" else replay_structure
+        return replayer(args.run.resolve(), args.output.resolve() if args.output else None, args.tolerance)
     return run_benchmark(args.what, args.args)
 
 

@@ -21,6 +21,7 @@ FLUID_SOLVERS = {
 }
 STRUCTURE_SOLVERS = {
     "fem-beam": [str(BUILD / "structure-fem" / "mpsfem-structure")],
+    "opensees": [sys.executable, "-m", "mpsfem_opensees"],  # structure-opensees/ (openseespy)
     "fake-sdof": [str(BUILD / "tests" / "fake-structure")],
 }
 COUPLER = [str(BUILD / "coupler" / "mpsfem-coupler")]
@@ -51,12 +52,27 @@ def _solver_command(case_path: Path, section: dict, name: str, known: dict[str, 
         command = section.get("command")
         if not (isinstance(command, list) and command and all(isinstance(c, str) for c in command)):
             raise CaseError(f'{case_path}: {name}.command: solver = "external" needs command = ["program", "arg", ...]')
+        if name == "structure":
+            _external_structure_keys(case_path, section)
         return [str((case_path.parent / command[0]).resolve()) if command[0].startswith(".") else command[0], *command[1:]]
     if solver not in known:
         raise CaseError(
             f'{case_path}: {name}.solver: = "{solver}": expected one of {", ".join(sorted(known))}, or "external"'
         )
     return known[solver]
+
+
+def _external_structure_keys(case_path: Path, section: dict) -> None:
+    """`[structure] solver = "external"`: no program of this repository reads that section then, so the
+    launcher checks it (cases/FORMAT.md): plain keys other than `solver` and `command` are an error (a misspelt
+    key would be lost); sub-tables ([structure.sdof], [structure.options], ...) are the program's own options,
+    left for it to read and check."""
+    for key, value in section.items():
+        if key not in ("solver", "command") and not isinstance(value, dict):
+            raise CaseError(
+                f'{case_path}: structure.{key}: unknown key (with solver = "external", [structure] reads "solver", '
+                f'"command" and sub-tables left to the program, e.g. [structure.options])'
+            )
 
 
 def _solver_name(section: dict) -> str | None:
