@@ -48,6 +48,27 @@ def coarse(tmp_path_factory):
     return case, out / "run"
 
 
+def mid_span_deflection(run) -> np.ndarray:
+    with open_recording(run) as f:
+        nodes = f["structure/nodes/position"][()]
+        deflection = f["structure/result/displacement"][:, :, 1]
+    return deflection[:, int(np.argmin(np.abs(nodes[:, 0] - 0.5)))]
+
+
+def test_the_opensees_structure_gives_the_same_mean_within_half_a_percent(coarse, tmp_path):
+    """Issue 32: the same coarse run with [structure] solver = "opensees" (structure-opensees/). Measured at 0.05 s:
+    3e-12 of the peak apart."""
+    case, run = coarse
+    variant = {**case, "structure": {**case["structure"], "solver": "opensees"}}
+    result = launch(write_case(tmp_path / "case.toml", variant), tmp_path / "run", timeout=600)
+    assert result.returncode == 0, result.stderr
+    fem, opensees = mid_span_deflection(run), mid_span_deflection(tmp_path / "run")
+    assert fem.shape == opensees.shape and len(fem) == 51  # the start and 50 windows of 2 ms
+    means = [w[len(w) // 2:].mean() for w in (fem, opensees)]
+    print(f"hydrostatic plate, coarse: mean mid-span deflection fem-beam {means[0]:.6e} m, opensees {means[1]:.6e} m")
+    assert abs(means[1] / means[0] - 1.0) < 0.005
+
+
 def test_mean_mid_span_deflection_matches_the_closed_form(coarse):
     case, run = coarse
     with open_recording(run) as f:
