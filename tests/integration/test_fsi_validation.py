@@ -8,9 +8,9 @@ docs/results (compare_tip.py, whose functions this uses).
 Issue 29's criteria 5 and 6 on the same runs: the gate inside the three references' band widened by 5 mm over
 0-0.4 s with its peak in 39-50 mm; the obstacle's peak within 10% of the four codes' mean at 0.20-0.28 s.
 
-Measured 2026-12-24 (one scheme, wall condition with its contact rule): the gate peaks at 36.5 mm at 0.110 s and
-stays in the band; the obstacle peaks at 38.4 mm at 0.235 s (-17.4% of the codes' mean 46.5 mm); 6-8 min each on
-1 thread.
+Measured 2026-12-24 (one scheme, wall condition with its contact rule, the corotational beam's damping on its
+deformation only): the gate peaks at 39.2 mm at 0.102 s and stays in the band; the obstacle peaks at 39.0 mm at
+0.224 s (-16.1% of the codes' mean 46.5 mm); 6-11 min each on 1 thread.
 """
 
 from __future__ import annotations
@@ -89,8 +89,6 @@ def gate_band(t):
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the gate peaks at 36.5 mm at 0.110 s (39-50 mm asked); "
-                   "it stays inside the band", strict=False)
 @pytest.mark.benchmark(name="2: elastic gate", figure="tip x over 0-0.4 s and its peak (issue 29)",
                        target="inside the references' band + 5 mm; peak 39-50 mm")
 def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs, measured):
@@ -109,7 +107,7 @@ def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs, measured)
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 38.4 mm at 0.235 s, -17.4% of the "
+@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 39.0 mm at 0.224 s, -16.1% of the "
                    "codes' mean 46.5 mm (10% asked)", strict=False)
 @pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak against the four codes' mean (issue 29)",
                        target="within 10% of the mean, at 0.20-0.28 s")
