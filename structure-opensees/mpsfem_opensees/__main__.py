@@ -12,7 +12,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from mpsfem_protocol import SECONDS_PER_TICK, Message, Participant, ProtocolError, serve
+from mpsfem_protocol import SECONDS_PER_TICK, Message, Participant, ProtocolError, require, serve
 
 from .case import CaseError, StructureCase, read_case
 from .model import OpenSeesBeams
@@ -60,8 +60,8 @@ class CoupledStructure:
                 "acceleration": s.acceleration.reshape(-1, 3).copy()}
 
     def configure(self, config: Message) -> dict:
-        dt = config.data.get("dt")
-        if not isinstance(dt, (int, float)) or not dt > 0:
+        dt = require(config.data, "dt", kind=float)
+        if not dt > 0:
             raise ProtocolError("data.dt", "must be positive")
         start = config.data.get("start_ticks", 0)
         if not isinstance(start, int) or start < 0:
