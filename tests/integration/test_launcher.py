@@ -35,3 +35,30 @@ def test_a_participant_the_coupler_aborted_is_not_named_as_the_cause(tmp_path):
     stop_all([coupler, aborted, failed])
     assert _cause([coupler, aborted, failed], aborted) is coupler
     assert _cause([coupler, aborted, failed], failed) is failed
+
+
+def test_a_finished_run_says_what_cpu_each_process_used(tmp_path):
+    """Issue 30: the run summary gives each process's CPU seconds and the coupler's and the structure's share.
+    The figures are the launcher's children's own accounting, so together they are at most the CPU that the
+    launcher and its children used, as this test process sees it once the launcher has ended."""
+    import re
+    import resource
+    import subprocess
+    import sys
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    case = write_case(tmp_path / "case.toml", demo_case(time={"end": 1.0}))
+    done = subprocess.run([sys.executable, "-m", "mpsfem_launch", "run", str(case), "--output", str(tmp_path / "run")],
+                          capture_output=True, text=True, timeout=120)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    assert done.returncode == 0, done.stderr
+    line = re.search(r"cpu: coupler ([\d.]+) s, fluid ([\d.]+) s, structure ([\d.]+) s; "
+                     r"the coupler and the structure ([\d.]+)% of it", done.stderr)
+    assert line, done.stderr
+    coupler, fluid, structure, share = (float(v) for v in line.groups())
+    assert fluid > 0 and coupler > 0
+    assert coupler + fluid + structure <= (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime) + 0.3
+    # The share from the printed seconds, each rounded to 0.01 s.
+    low = 100 * max(coupler + structure - 0.01, 0) / (coupler + fluid + structure + 0.005)
+    high = 100 * (coupler + structure + 0.01) / max(coupler + fluid + structure - 0.015, 1e-9)
+    assert low - 0.05 <= share <= high + 0.05

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import resource
 import signal
 import subprocess
 import threading
@@ -40,6 +41,7 @@ class Process:
         self.program = program or Path(command[0]).name
         # Set when the launcher itself signals the process: its death by that signal is then no fault of its own.
         self.stopped_by_launcher = False
+        self.cpu_s: float | None = None  # user + system CPU seconds, once the process has ended
         self.log = log
         self.tail: deque[str] = deque(maxlen=12)
         log.parent.mkdir(parents=True, exist_ok=True)
@@ -70,7 +72,19 @@ class Process:
             self.tail.append(line.rstrip("\n"))
 
     def poll(self) -> int | None:
-        return self.popen.poll()
+        return self._reap(self.popen.poll)
+
+    def _reap(self, wait: Callable[[], int | None]) -> int | None:
+        """Runs `wait` (poll or wait); when it reaps the process, books the CPU time the process used: the
+        growth of this launcher's children's total across the call (only this thread reaps children)."""
+        if self.popen.returncode is not None:
+            return self.popen.returncode
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        code = wait()
+        if code is not None:
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            self.cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        return code
 
     def finish_log(self) -> None:
         self._reader.join(timeout=2.0)
@@ -82,10 +96,10 @@ class Process:
         self.stopped_by_launcher = True
         self.popen.send_signal(signal.SIGTERM)
         try:
-            self.popen.wait(timeout=grace_s)
+            self._reap(lambda: self.popen.wait(timeout=grace_s))
         except subprocess.TimeoutExpired:
             self.popen.kill()
-            self.popen.wait()
+            self._reap(self.popen.wait)
 
     @property
     def label(self) -> str:
@@ -105,6 +119,19 @@ class Process:
         if code < 0:
             return f"killed by {signal.Signals(-code).name}"
         return f"exit {code}"
+
+
+def cpu_summary(processes: list[Process]) -> str | None:
+    """One line of the CPU seconds each process used and, for a coupled run, the coupler's and the structure's
+    share of the three (what the partitioning costs beside the fluid)."""
+    if any(p.cpu_s is None for p in processes):
+        return None
+    line = "cpu: " + ", ".join(f"{p.role} {p.cpu_s:.2f} s" for p in processes)
+    total = sum(p.cpu_s for p in processes)
+    others = sum(p.cpu_s for p in processes if p.role in ("coupler", "structure"))
+    if len(processes) > 1 and total > 0:
+        line += f"; the coupler and the structure {others / total:.1%} of it"
+    return line
 
 
 def stop_all(processes: list[Process]) -> None:

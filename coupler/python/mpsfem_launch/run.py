@@ -13,7 +13,7 @@ from pathlib import Path
 from mpsfem_protocol import SECONDS_PER_TICK
 
 from .overrides import OverrideError, write_variant
-from .processes import Process, stop_all
+from .processes import Process, cpu_summary, stop_all
 from .progress import Progress
 from .restart_point import common_restart_tick
 from .scene import COUPLER, ROOT, CaseError, Scene, load_scene
@@ -190,6 +190,9 @@ def run_case(case: Path | None, output: Path | None = None, resume: bool = False
         _report_failure(processes, _cause(processes, first_failure or failed[0]), scene)
         return 1
     say(f"done in {time.monotonic() - progress.started:.1f} s; outputs in {scene.output}")
+    cpu = cpu_summary(processes)
+    if cpu is not None:
+        say(cpu)
     _point_at_results(scene.output)
     return 0
 
