@@ -21,9 +21,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import zmq
 
-from mpsfem_protocol import Message, ProtocolError, Time, decode, encode
+from mpsfem_protocol import Message, ProtocolError, Time, decode
+from mpsfem_protocol.coupler_socket import CouplerSocket
 
 from .processes import Process
 from .recording import RecordingError, Run, case_coupling, compare, describe, open_run, say, verdict
@@ -92,22 +92,15 @@ class Player:
 
     def __init__(self, heartbeat_s: float, silence_s: float, step_s: float, startup_s: float):
         self.heartbeat_s, self.silence_s, self.step_s, self.startup_s = heartbeat_s, silence_s, step_s, startup_s
-        self.context = zmq.Context()
-        self.socket = self.context.socket(zmq.ROUTER)
-        self.socket.setsockopt(zmq.ROUTER_MANDATORY, 1)
-        self.socket.setsockopt(zmq.LINGER, 500)
-        port = self.socket.bind_to_random_port("tcp://127.0.0.1")
-        self.endpoint = f"tcp://127.0.0.1:{port}"
-        self.seq = 0
+        self.socket = CouplerSocket(linger_ms=500)
+        self.endpoint = self.socket.endpoint
         self.connected = False
         self.next_beat = 0.0
         self.fluid: Process | None = None
         self.rows_done = 0  # the recorded ADVANCEs the fluid has answered
 
     def send(self, kind: str, time: Time | None = None, data: dict | None = None) -> None:
-        payload = encode(Message(kind, self.seq, "coupler", time or Time(), data or {}))
-        self.seq += 1
-        self.socket.send_multipart([b"fluid", payload])
+        self.socket.send(b"fluid", kind, time, data)
 
     def receive(self, timeout_s: float, what: str) -> Message:
         """The fluid's next message other than a heartbeat; ABORT, silence, death or a timeout raise PlayerError."""
@@ -118,16 +111,17 @@ class Player:
             if self.connected and now >= self.next_beat:
                 self.send("HEARTBEAT")
                 self.next_beat = now + self.heartbeat_s
-            if self.fluid is not None and self.fluid.poll() is not None and not self.socket.poll(0):
+            if self.fluid is not None and self.fluid.poll() is not None and not self.socket.router.poll(0):
                 raise PlayerError(f"the fluid stopped ({self.fluid.describe_exit()}) while the player waited "
                                   f"for {what}")
             if now > deadline:
                 raise PlayerError(f"no {what} from the fluid within {timeout_s:g} s")
             if self.connected and now - last_heard > self.silence_s:
                 raise PlayerError(f"the fluid was silent for {self.silence_s:g} s while the player waited for {what}")
-            if not self.socket.poll(int(min(self.heartbeat_s, 0.1) * 1000)):
+            arrived = self.socket.receive(min(self.heartbeat_s, 0.1))
+            if arrived is None:
                 continue
-            sender, payload = self.socket.recv_multipart()
+            sender, payload = arrived
             last_heard = _time.monotonic()
             if sender != b"fluid":
                 raise PlayerError(f"a message from {sender!r}: only the fluid takes part in a fluid replay")
@@ -145,7 +139,6 @@ class Player:
 
     def close(self) -> None:
         self.socket.close()
-        self.context.term()
 
 
 def _where(rec: Recorded, row: int) -> str:

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import zmq
 
-from mpsfem_protocol import Message, ProtocolError, Time, decode, encode
+from mpsfem_protocol import Message, ProtocolError, Time, decode
+from mpsfem_protocol.coupler_socket import CouplerSocket
 
 
 class SessionError(Exception):
@@ -31,31 +32,28 @@ class Session:
     def __init__(self, command: list[str], role: str, case: Path, output: Path, heartbeat: float = 0.1,
                  silence: float = 3.0, step_timeout: float = 60.0):
         self.role, self.heartbeat = role, heartbeat
-        self.context = zmq.Context()
-        self.router = self.context.socket(zmq.ROUTER)
-        self.router.setsockopt(zmq.ROUTER_MANDATORY, 1)
-        self.router.setsockopt(zmq.LINGER, 0)
-        port = self.router.bind_to_random_port("tcp://127.0.0.1")
+        self.socket = CouplerSocket(linger_ms=0)
         output.mkdir(parents=True, exist_ok=True)
         self.log_path = output.parent / f"{output.name}.log"
         self._log = open(self.log_path, "wb")
-        self.command = [*command, "--case", str(case), "--output", str(output), "--endpoint", f"tcp://127.0.0.1:{port}",
+        self.command = [*command, "--case", str(case), "--output", str(output), "--endpoint", self.socket.endpoint,
                         "--heartbeat", f"{heartbeat:g}", "--silence", f"{silence:g}", "--step-timeout", f"{step_timeout:g}"]
         self.process = subprocess.Popen(self.command, stdout=self._log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
         self.arrivals: list[Arrival] = []
         self.identity: bytes | None = None
-        self.seq = 0
         self.next_beat = time.monotonic()
         self.beating = True
 
     # --- sending -------------------------------------------------------------------------------------------------
     def send(self, kind: str, t: Time | None = None, data: dict | None = None) -> None:
-        self.send_raw(encode(Message(kind, self.seq, "coupler", t or Time(), data or {})))
+        self._guarded(lambda peer: self.socket.send(peer, kind, t, data))
 
     def send_raw(self, payload: bytes) -> None:
-        self.seq += 1
+        self._guarded(lambda peer: self.socket.send_raw(peer, payload))
+
+    def _guarded(self, send) -> None:
         try:
-            self.router.send_multipart([self.identity or self.role.encode(), payload])
+            send(self.identity or self.role.encode())
         except zmq.ZMQError as e:
             raise SessionError(f"cannot send to the participant ({e}): its connection is gone") from None
 
@@ -76,8 +74,9 @@ class Session:
             now = time.monotonic()
             if now >= deadline:
                 raise SessionError(f"no {what} within {timeout:g} s{self._exit_note()}")
-            if self.router.poll(int(max(1, min(deadline - now, self.heartbeat / 2) * 1000))):
-                identity, payload = self.router.recv_multipart()
+            arrived = self.socket.receive(min(deadline - now, self.heartbeat / 2))
+            if arrived is not None:
+                identity, payload = arrived
                 self.identity = self.identity or identity
                 try:
                     message = decode(payload)
@@ -137,5 +136,4 @@ class Session:
             self.process.kill()
         self.process.wait()
         self._log.close()
-        self.router.close(linger=0)
-        self.context.term()
+        self.socket.close()
