@@ -13,13 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from .plot import NO_FILTERING, _plt, middle_node, probe_kinds, read_body_displacements, read_case, read_probes
+from .wave_analysis import wave_from_case
 
 SUMMARY = "summary.png"
-
-
-def _still_depth(case: dict) -> float | None:
-    blocks = case.get("water", {}).get("blocks", [])
-    return max(b["y"][1] for b in blocks) if blocks else None
 
 
 def _body_middle(case: dict) -> np.ndarray | None:
@@ -60,7 +56,8 @@ def write_summary(run: Path) -> Path | None:
     axes = list(axes[:, 0])
     if levels:
         ax = axes.pop(0)
-        depth = _still_depth(case) if "wavemaker" in case else None
+        wave = wave_from_case(case)  # the solver's still-water depth (wave_analysis: one owner of the rule)
+        depth = wave.depth if wave is not None else None
         for p in levels:
             t, level = probes[p["name"]][:, 0], probes[p["name"]][:, 1]
             ax.plot(t, level - depth if depth is not None else level, lw=0.8, label=f"{p['name']} (x = {p['x']} m)")
