@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import json
+import re
+import resource
 import signal
+import subprocess
+import sys
 
 from coupled_runs import demo_case, start, write_case
 from mpsfem_launch.processes import Process, stop_all
@@ -41,11 +45,6 @@ def test_a_finished_run_says_what_cpu_each_process_used(tmp_path):
     """Issue 30: the run summary gives each process's CPU seconds and the coupler's and the structure's share.
     The figures are the launcher's children's own accounting, so together they are at most the CPU that the
     launcher and its children used, as this test process sees it once the launcher has ended."""
-    import re
-    import resource
-    import subprocess
-    import sys
-
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     case = write_case(tmp_path / "case.toml", demo_case(time={"end": 1.0}))
     done = subprocess.run([sys.executable, "-m", "mpsfem_launch", "run", str(case), "--output", str(tmp_path / "run")],
