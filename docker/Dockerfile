@@ -3,8 +3,9 @@
 #   podman --runtime runc build --network=host --ulimit nofile=1024:1024 --ulimit nproc=4096:4096 \
 #       --build-arg BASE=localhost/debian:bookworm -t mpsfem -f docker/Dockerfile .
 #   podman --runtime runc run --rm --network=host --ulimit nofile=1024:1024 --ulimit nproc=4096:4096 \
-#       localhost/mpsfem run                                       # the demo, about 2 s
-# (../shared/notes/containers.md explains the flags; behind a TLS proxy add
+#       localhost/mpsfem run                    # the default case (cases/small_wave_plate.toml), about 2.5 min
+# (runc, host networking and the raised ulimits are what rootless podman needs on a small shared VM; behind a
+# TLS proxy add
 #  --volume /etc/ssl/certs/ca-certificates.crt:/etc/ssl/certs/host-ca.crt:ro --build-arg PIP_CERT=/etc/ssl/certs/host-ca.crt)
 ARG BASE=debian:bookworm-slim
 FROM ${BASE}
