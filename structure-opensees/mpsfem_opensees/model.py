@@ -1,14 +1,16 @@
 """The beams in OpenSees (openseespy): elasticBeamColumn elements with a Linear or Corotational geometric
-transformation, consistent mass (-cMass, no rotary inertia), Rayleigh damping per body (region -rayleigh, the
-stiffness part on the initial = reference stiffness, as fem-beam), Newmark, supports by fix. Nodal state in full
+transformation, consistent mass (-cMass, no rotary inertia), Rayleigh damping per body (region -rayleigh: the
+stiffness part on a linear body's stiffness, and on a corotational body's current tangent, so that, as in fem-beam, a
+rigid rotation is not damped), Newmark, supports by fix. Nodal state in full
 node-major arrays of [m, 3] (u, v, theta), as the protocol and structure.h5 have them.
 
 The integrator's whole state is the nodal (displacement, velocity, acceleration): elastic elements keep no history
 (the corotational transformation recomputes its basic deformations from the nodes). So `checkpoint` copies those
 arrays and the energy account, and `restore` sets them back into the nodes (setNodeDisp/Vel/Accel -commit) and
 builds the analysis anew, whose Newmark integrator reads its U, Udot, Udotdot from the committed nodal state.
-The energy account (kinetic, strain, damping, external work) is kept here in numpy from the same element
-matrices as structure-fem's (structure-fem/src/beam_element.cpp, energy.cpp).
+The energy account (kinetic, strain, external work) is kept here in numpy from the same element matrices as
+structure-fem's (structure-fem/src/beam_element.cpp, energy.cpp); the damping work from the damping forces OpenSees
+applied (the elements' rayleighForces), trapezoidal over each step as the external work.
 """
 
 from __future__ import annotations
@@ -141,6 +143,7 @@ class Checkpoint:
     force: np.ndarray  # the reduced-equivalent external force of the last step (gravity included)
     energies: Energies
     initial_energy: float
+    damping_force: np.ndarray  # the damping force at the checkpoint's state, for the next step's damping work
 
 
 class BeamModel:
@@ -187,14 +190,12 @@ class BeamModel:
                     self.free[3 * node + k] = False
         self.M = np.zeros((n, n))
         self.K = np.zeros((n, n))
-        self.C = np.zeros((n, n))
         for e in self.elements:
             me, ke = e.mass(), e.stiffness()
             body = self.bodies[e.body]
             ix = np.ix_(e.dofs, e.dofs)
             self.M[ix] += me
             self.K[ix] += ke
-            self.C[ix] += body.alpha1 * me + body.alpha2 * ke
         self.gravity_load = self.uniform_load(None, np.array(case.gravity), self_weight=True)
 
     @property
@@ -259,8 +260,12 @@ class OpenSeesBeams:
             for b, body in enumerate(m.bodies):
                 if body.alpha1 or body.alpha2:
                     tags = [k + 1 for k, e in enumerate(m.elements) if e.body == b]
-                    # alphaM, betaK (current), betaKinit (reference stiffness), betaKcomm
-                    ops.region(b + 1, "-ele", *tags, "-rayleigh", body.alpha1, 0.0, body.alpha2, 0.0)
+                    # alphaM, betaK (current tangent), betaKinit (reference stiffness), betaKcomm. A corotational
+                    # tangent has the rigid motions in its null space up to the geometric stiffness (axial force
+                    # times rotation rate): the rigid rotation is left nearly undamped. A beam in strong compression
+                    # would see that geometric part as a negative damping.
+                    current, reference = (body.alpha2, 0.0) if body.nonlinear else (0.0, body.alpha2)
+                    ops.region(b + 1, "-ele", *tags, "-rayleigh", body.alpha1, current, reference, 0.0)
             ops.timeSeries("Constant", self.LOAD_SERIES)
 
     # ---- state ----------------------------------------------------------------------------------------------
@@ -277,6 +282,14 @@ class OpenSeesBeams:
         self.displacement = np.array([ops.nodeDisp(i + 1, k + 1) for i in range(n) for k in range(3)])
         self.velocity = np.array([ops.nodeVel(i + 1, k + 1) for i in range(n) for k in range(3)])
         self.acceleration = np.array([ops.nodeAccel(i + 1, k + 1) for i in range(n) for k in range(3)])
+
+    def _damping_force(self) -> np.ndarray:
+        """The nodal damping forces OpenSees applies at its current state (zero at fixed dofs: reactions)."""
+        force = np.zeros(3 * self.model.nodes)
+        if any(b.alpha1 or b.alpha2 for b in self.model.bodies):
+            for k, e in enumerate(self.model.elements):
+                force[e.dofs] += ops.eleResponse(k + 1, "rayleighForces")
+        return np.where(self.model.free, force, 0.0)
 
     def _analysis(self) -> None:
         c = self.case
@@ -319,6 +332,7 @@ class OpenSeesBeams:
         self.energies = Energies()
         self._measure()
         self.initial_energy = self.energies.kinetic + self.energies.strain
+        self.damping_force = np.zeros_like(a)
         self._set_nodes(self.displacement, self.velocity, self.acceleration)
         self.dt = dt
         self._analysis()
@@ -330,6 +344,9 @@ class OpenSeesBeams:
         self._measure()
         self.initial_energy = initial_energy
         self._set_nodes(self.displacement, self.velocity, self.acceleration)
+        # The elements' tangent is that of their last update, before the nodes were set: a corotational body's
+        # first damping work after a resume is booked on it.
+        self.damping_force = self._damping_force()
         self.dt = dt
         self._analysis()
 
@@ -361,7 +378,9 @@ class OpenSeesBeams:
         y0, v0, f0 = previous
         dy = self.displacement - y0
         self.energies.external += 0.5 * float(dy @ (f0 + force))
-        self.energies.damping += 0.5 * float(dy @ self.model.C @ (v0 + self.velocity))
+        damping_force = self._damping_force()
+        self.energies.damping += 0.5 * float(dy @ (self.damping_force + damping_force))
+        self.damping_force = damping_force
         self.force = force
         self._measure()
         self.iterations = iterations if self.model.nonlinear else 0
@@ -374,13 +393,14 @@ class OpenSeesBeams:
 
     def checkpoint(self) -> Checkpoint:
         return Checkpoint(self.displacement.copy(), self.velocity.copy(), self.acceleration.copy(), self.force.copy(),
-                          Energies(**vars(self.energies)), self.initial_energy)
+                          Energies(**vars(self.energies)), self.initial_energy, self.damping_force.copy())
 
     def restore(self, c: Checkpoint) -> None:
         self.displacement, self.velocity, self.acceleration = c.displacement.copy(), c.velocity.copy(), c.acceleration.copy()
         self.force = c.force.copy()
         self.energies = Energies(**vars(c.energies))
         self.initial_energy = c.initial_energy
+        self.damping_force = c.damping_force.copy()
         self._set_nodes(self.displacement, self.velocity, self.acceleration)
         self._analysis()
 

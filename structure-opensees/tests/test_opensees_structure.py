@@ -3,7 +3,7 @@ the elastica, and in coupled runs through the launcher (staggered and implicit).
 
 Agreement with fem-beam: a coupled run of the opensees structure records its nodal loads (interface.h5); fem-beam
 replays them (`mpsfem-structure --loads`), and the two displacement histories must agree within 1e-6 of the peak
-(linear bodies) and 1e-4 (corotational). Measured: 4e-14 (linear) and 2e-10 (corotational).
+(linear bodies) and 1e-4 (corotational). Measured: 4e-14 (linear) and 3e-9 (corotational).
 """
 
 from __future__ import annotations
@@ -210,6 +210,26 @@ def test_corotational_cantilever_against_the_elastica(tmp_path: Path, alpha: flo
     x_tip, deflection = elastica(alpha)
     assert abs((1.0 + y[3 * elements]) / x_tip - 1.0) < 1e-4
     assert abs(-y[3 * elements + 1] / deflection - 1.0) < 1e-4
+
+
+def test_stiffness_damping_leaves_a_rotation_undamped(tmp_path: Path) -> None:
+    # A cantilever suddenly loaded at its tip (P L^2 / EI = 1), damped at 90% of critical at 1 and 20 Hz, settles
+    # to its static large-rotation answer: the stiffness part acts on the current tangent, nearly the deformation
+    # rates only. On the reference stiffness it damped the tip's rotation too: 20% of the deflection after 20 s.
+    elements = 10
+    case = read_case(_case(tmp_path, f'elements = {elements}\nstart = "clamped"\nend = "free"\nnonlinear = true\n'
+                                     'damping_ratios = [0.9, 0.9]\ndamping_frequencies = [1.0, 20.0]'))
+    beams = OpenSeesBeams(case)
+    load = np.zeros(3 * beams.model.nodes)
+    load[3 * elements + 1] = -1.0  # EI = 1 N m^2, L = 1 m
+    static = beams.solve_static(load, steps=20)[3 * elements + 1]
+    beams = OpenSeesBeams(case)
+    dt = 0.002  # at 0.01 s Newton does not converge on the first step, a large rotation at once
+    beams.start(dt, load)
+    for _ in range(10000):
+        beams.advance(dt, load)
+    assert abs(beams.displacement[3 * elements + 1] / static - 1.0) < 1e-3
+    assert abs(beams.balance_error) < 1e-4 * beams.energies.strain  # measured 4e-6
 
 
 def test_repeat_returns_to_the_window_start(tmp_path: Path) -> None:
