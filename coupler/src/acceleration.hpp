@@ -8,6 +8,7 @@
 #include <deque>
 #include <memory>
 
+#include "added_mass_relaxation.hpp"
 #include "settings.hpp"
 
 namespace mpsfem::coupler {
@@ -21,6 +22,17 @@ class Acceleration {
   virtual Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& answer) = 0;
   // Forget everything learnt, this window's and earlier ones': the next step is the plain relaxation step.
   virtual void restart() { begin_window(); }
+  // With an added-mass model, W r wherever the plain method takes the residual r as it is.
+  void stabilise_with(const AddedMassRelaxation* prior) { prior_ = prior; }
+
+ protected:
+  bool stabilising() const { return prior_ != nullptr; }
+  Eigen::VectorXd stabilised(const Eigen::VectorXd& residual) const {
+    return prior_ ? prior_->apply(residual) : residual;
+  }
+
+ private:
+  const AddedMassRelaxation* prior_ = nullptr;
 };
 
 // x + omega (x~ - x), omega fixed.
@@ -51,7 +63,9 @@ class AitkenRelaxation : public Acceleration {
 // Interface quasi-Newton with an inverse Jacobian from a least-squares model (IQN-ILS, Degroote,
 // Bathe & Vierendeels 2009): the residual differences V and answer differences W of this window
 // and of up to `reuse_windows` earlier ones give x = x~ + W alpha with alpha = argmin |V alpha + r|.
-// Columns that are nearly dependent on newer ones are dropped (a QR filter).
+// Columns that are nearly dependent on newer ones are dropped (a QR filter). With an added-mass model the part
+// of the residual that the differences do not explain gets its step W r_perp instead of r_perp:
+// x_next = x + (W - V) alpha + W_am (r + V alpha).
 class IqnIls : public Acceleration {
  public:
   IqnIls(double initial_omega, int reuse_windows) : initial_(initial_omega), reuse_(reuse_windows) {}

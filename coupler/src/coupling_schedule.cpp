@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "acceleration.hpp"
+#include "added_mass_relaxation.hpp"
 #include "extrapolation.hpp"
 #include "window_iteration.hpp"
 
@@ -208,6 +209,18 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
   const bool implicit = s.scheme == Scheme::Implicit;
   const ImplicitSettings& is = s.implicit;
   const std::unique_ptr<Acceleration> acceleration = implicit ? make_acceleration(is) : nullptr;
+  std::optional<AddedMassRelaxation> added_mass;
+  if (implicit && is.added_mass > 0.0) {
+    added_mass.emplace(interface.nodes, interface.bodies, s.flexible_bodies, is.added_mass);
+    acceleration->stabilise_with(&*added_mass);
+    for (std::size_t b = 0; b < interface.bodies.size(); ++b)
+      for (std::size_t i = 0; i < m; ++i)
+        if (interface.nodes.body[i] == static_cast<int>(b)) {
+          std::fprintf(stderr, "coupler: added-mass stabilisation of '%s': m_a = %g kg/m^2, normal step %.3g\n",
+                       interface.bodies[b].c_str(), is.added_mass, added_mass->ratio_of_node(i));
+          break;
+        }
+  }
   UnconvergedWarnings unconverged;
   // Where the fluid's walls are when a window starts: the end of the motion the last window accepted (the
   // structure's state to within the tolerance). Implicit substeps start there, so the fluid never sees a jump,

@@ -26,6 +26,7 @@ ImplicitSettings read_implicit(cases::Section& t) {
   s.unconverged_limit = t.number_or("unconverged_limit", s.unconverged_limit, Bounds::positive());
   s.second_round_after = t.integer_or("second_round_after", s.second_round_after, Bounds::between(1, 10000));
   s.retries = t.integer_or("retries", s.retries, Bounds::between(0, 50));
+  s.added_mass = t.number_or("added_mass", s.added_mass, Bounds::non_negative());
   t.finish();
   return s;
 }
@@ -60,6 +61,15 @@ Settings read_settings(cases::CaseFile& file) {
   if (s.liveness.silence_s <= 2 * s.liveness.heartbeat_s)
     coupling.fail("silence_timeout", "must exceed two heartbeat intervals");
   coupling.finish();
+
+  if (s.implicit.added_mass > 0.0)
+    for (cases::Section& body : file.sections("bodies")) {
+      if (!body.flag_or("flexible", false)) continue;
+      const std::string name = body.text("name");
+      const double thickness = body.number("thickness", Bounds::positive());
+      const double density = body.table("material").number("density", Bounds::positive());
+      s.flexible_bodies.push_back({name, density * thickness});
+    }
 
   // Enough windows to reach `end`.
   s.windows = static_cast<std::int64_t>(std::ceil(end / (dt * static_cast<double>(s.substeps)) - 1e-9));

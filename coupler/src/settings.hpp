@@ -14,6 +14,12 @@ enum class Scheme { Staggered, Implicit };
 enum class AccelerationKind { Constant, Aitken, IqnIls };
 
 // `[coupling.implicit]`: when a repeated window has converged and how the next iterate is chosen.
+// A flexible body of the case, for the coupler's added-mass model.
+struct BodyMass {
+  std::string name;
+  double mass_per_area = 0.0;  // rho_s t [kg/m^2]
+};
+
 struct ImplicitSettings {
   std::int64_t max_iterations = 30;
   double tolerance = 1e-4;           // relative change of the window-end interface state (cases/FORMAT.md: measured)
@@ -30,6 +36,7 @@ struct ImplicitSettings {
   double unconverged_limit = 1e-2;
   std::int64_t second_round_after = 10;
   std::int64_t retries = 4;  // a pass the fluid cannot take is tried again with half the change, this often per window
+  double added_mass = 0.0;   // m_a [kg/m^2] of the added-mass stabilisation (added_mass_relaxation.hpp); 0: none
 };
 
 struct Settings {
@@ -40,6 +47,7 @@ struct Settings {
   Recording recording = Recording::All;
   Scheme scheme = Scheme::Staggered;
   ImplicitSettings implicit;
+  std::vector<BodyMass> flexible_bodies;  // read only with implicit.added_mass > 0
   protocol::Liveness liveness;
 
   std::int64_t window_ticks() const { return fluid_dt_ticks * substeps; }

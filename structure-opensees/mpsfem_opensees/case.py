@@ -15,8 +15,8 @@ BEAM_KEYS = ("elements", "start", "end", "nonlinear", "plane", "alpha1", "alpha2
              "damping_frequencies", "supports")
 # fem-beam keys this participant does not honour: an error, not ignored.
 UNSUPPORTED_BEAM_KEYS = {
-    "added_mass": "not supported by the opensees structure (no added-mass stabilisation); use solver = \"fem-beam\", "
-                  "or implicit coupling ([coupling] scheme = \"implicit\") without added_mass",
+    "added_mass": "not supported by the opensees structure (no added-mass stabilisation of its own); the coupler's "
+                  "works with any structure: [coupling.implicit] added_mass",
     "added_mass_direction": "not supported by the opensees structure (it has no added_mass)",
 }
 LOAD_KEYS = ("type", "body", "q", "node", "force", "moment", "time", "ramp_time", "frequency")
