@@ -80,12 +80,14 @@ fluid_test(stabilization fluid)
 # (default suite).
 fluid_test(hydrostatic fluid ONE_PROCESS)
 # The walls' pressure in a tank under tilted gravity: issue 29's first criterion (default suite). An expected
-# failure: the time-mean is within 2% except 1-4% at the two rows below the surface (the level rises 1.5 mm), but
-# the raw pressure scatters by 90-280 Pa per step (5-80% of the mean) against the 5% asked (docs/notes/2026-12-24-wall-condition.md).
+# failure: the time-mean is within 2.1% of rho (g h + a x), but the raw pressure scatters by 110-150 Pa per step (up
+# to 42% of the mean) against the 5% asked (docs/notes/2026-12-24-wall-condition.md; 90-280 Pa, 80%, before the
+# source's number density over 4 l0).
 fluid_test(wall_pressure fluid ONE_PROCESS)
 set_tests_properties(fluid.wall_pressure PROPERTIES WILL_FAIL TRUE)
 # The still tank's level after 5 s: issue 29's seventh criterion, its hydrostatic part (default suite; 36 s). An
-# expected failure: the level rises 3.8 mm against the 1 mm asked (docs/notes/2026-12-24-wall-condition.md).
+# expected failure: the level rises 1.1 mm against the 1 mm asked (3.8 mm before the source's number density over
+# 4 l0: docs/notes/2026-12-24-number-density-over-the-wider-radius.md).
 fluid_test(volume fluid ONE_PROCESS)
 set_tests_properties(fluid.volume PROPERTIES WILL_FAIL TRUE)
 

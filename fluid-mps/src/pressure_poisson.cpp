@@ -65,8 +65,11 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
     int* column = a.innerIndexPtr();
     double* value = a.valuePtr();
     int k = row_start[row], diagonal_slot = -1;
-    double diagonal = diagonal_shift, known = 0.0;
+    double diagonal = diagonal_shift, known = 0.0, wide_density = 0.0;
+    bool near_surface = false;
     neighbours.for_each_in_index_order(i, model.re_laplacian, [&](int j, double r) {
+      if (r > 0.0) wide_density += kernel_weight(r, model.re_laplacian);
+      if (r < model.surface_band && particles.free_surface[j] == kOnSurface) near_surface = true;
       if (r <= 0.0 || !in_pressure_stencil(particles, facing, i, j)) return;
       const double w = laplacian_scale * kernel_weight(r, model.re_laplacian);
       diagonal += w;
@@ -100,7 +103,9 @@ void assemble_pressure_poisson(const Particles& particles, const NeighbourList& 
       divergence += dv.dot(particles.position[j] - ri) / (r * r) * kernel_weight(r, model.re_divergence);
     });
     divergence *= divergence_scale;
-    const double compression = (particles.number_density[i] - model.n0_number_density) / model.n0_number_density;
+    const double compression = near_surface
+        ? (particles.number_density[i] - model.n0_number_density) / model.n0_number_density
+        : (wide_density - model.n0_laplacian) / model.n0_laplacian;
     // Negated eq. 8 (the matrix holds -<lap>).
     system.rhs[row] = -velocity_source * divergence + density_source * compression + previous + known;
   }

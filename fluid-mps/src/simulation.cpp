@@ -88,7 +88,8 @@ void Simulation::assemble_pressure_system(double dt, StepReport& report) {
 
   assemble_pressure_poisson(particles_, neighbours_, facing_, velocity_star_,
                             {radii_.laplacian, lattice_.n0_laplacian, lattice_.lambda, radii_.divergence,
-                             lattice_.n0_divergence, lattice_.n0_number_density, settings_.density, settings_.gamma,
+                             lattice_.n0_divergence, lattice_.n0_number_density, 3.0 * settings_.spacing,
+                             settings_.density, settings_.gamma,
                              settings_.compressibility, settings_.gravity, settings_.time.dt},
                             dt, poisson_);
   const auto& unknowns = poisson_.particle_of_unknown;

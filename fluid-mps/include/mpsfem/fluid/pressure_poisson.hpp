@@ -1,6 +1,10 @@
 // Assembly of the pressure Poisson equation, paper eq. 8, with the mixed source of
 // Tanaka & Masunaga / Lee et al., at every fluid particle that is not on the free surface:
 //   <lap p>_i = (1 - gamma) rho/dt div V*_i - gamma rho/dt^2 (n_i - n0)/n0,
+// with n_i the number density over the Laplacian radius (4 l0), and over the number-density radius (2.1 l0) within
+// surface_band of a free-surface particle, where the wider sum would count the missing water above the surface.
+// Over 2.1 l0 a disordered arrangement of the same density sums to 1-2% more than the square lattice's n0, so
+// that the source held still water 2% expanded; over 4 l0 the sum follows the density (fluid-mps/METHOD.md).
 // and, at every wet solid particle, the wall condition of wall_condition.hpp:
 //   sum_f L_sf (p_s - p_f) = rho sum_f L_sf g . (r_s - r_f).
 // The fluid rows' Laplacian reaches the solid particles they see with the same weights L, so the matrix is
@@ -25,6 +29,7 @@ struct PoissonModel {
   double re_divergence;
   double n0_divergence;
   double n0_number_density;
+  double surface_band;     // m: within it of a free-surface particle the source's n is over the shorter radius
   double density;          // rho, kg/m^3
   double gamma;            // weight of the number-density source
   double compressibility;  // kappa, 1/Pa
