@@ -44,3 +44,21 @@ def test_coupling_study_reports_the_trade_and_resumes(tmp_path):
     assert again.returncode == 0
     assert {k: json.loads((tmp_path / f"k{k}" / "done.json").read_text()) for k in (1, 5)} == before
     assert "running demo" not in again.stderr  # nothing ran again
+
+
+def table_without_wall_times(folder) -> dict[int, list[str]]:
+    # The wall time (column 2) depends on what else runs; every other figure is the runs' own.
+    return {k: r[:2] + r[3:] for k, r in rows((folder / "coupling_study.md").read_text()).items()}
+
+
+def test_the_same_study_on_a_local_dask_cluster_gives_the_same_table(tmp_path):
+    serial = study(tmp_path / "serial")
+    assert serial.returncode == 0, serial.stderr
+    clustered = subprocess.run([sys.executable, "-m", "mpsfem_launch", "study", "coupling", str(DEMO), "--k", "1,5",
+                                "--output", str(tmp_path / "cluster"), "--workers", "2"],
+                               capture_output=True, text=True, timeout=300, env=dict(os.environ))
+    assert clustered.returncode == 0, clustered.stderr
+    assert "2 runs on 2 local workers" in clustered.stderr
+    table = table_without_wall_times(tmp_path / "cluster")
+    assert len(table) == 2 and table == table_without_wall_times(tmp_path / "serial")
+    assert all((tmp_path / "cluster" / f"k{k}" / "launcher.log").exists() for k in (1, 5))

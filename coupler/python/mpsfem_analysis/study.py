@@ -3,7 +3,9 @@ per structure step, measured on one case.
 
 Each k runs into OUTPUT/k<k>/ and is skipped when it already finished there, so a study
 that stopped (or was stopped) goes on where it left off. The table (OUTPUT/coupling_study.md)
-and the plot (OUTPUT/coupling_study.png) are written from whatever runs are complete.
+and the plot (OUTPUT/coupling_study.png) are written from whatever runs are complete. The runs go
+one after the other here, or as tasks of a dask cluster (`--workers N`, `--scheduler ADDRESS`:
+engine.py), with the same table but for the wall times.
 """
 
 from __future__ import annotations
@@ -21,14 +23,12 @@ from mpsfem_launch.scene import ROOT
 from mpsfem_protocol import SECONDS_PER_TICK
 
 from .coupling_metrics import Recording, difference_against, fluid_work, largest_motion_node, structure_work
+from .engine import launch_command, run_all
 
 DEFAULT_K = (1, 2, 5, 10, 20, 50)
 
 
-def _run_one(case: dict, k: int, folder: Path, end: float | None) -> dict:
-    done = folder / "done.json"
-    if done.exists():
-        return json.loads(done.read_text())
+def _write_variant(case: dict, k: int, folder: Path, end: float | None) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     variant = json.loads(json.dumps(case))  # deep copy
     variant.setdefault("coupling", {})["substeps"] = k
@@ -37,12 +37,34 @@ def _run_one(case: dict, k: int, folder: Path, end: float | None) -> dict:
         variant["time"]["end"] = end
     case_file = folder / "case.toml"
     case_file.write_bytes(tomli_w.dumps(variant).encode())
+    return case_file
+
+
+def _finished(summary: dict, folder: Path) -> dict:
+    if summary["exit"] != INTERRUPTED:  # a run stopped from outside runs again (from t = 0: its wall time stays whole)
+        (folder / "done.json").write_text(json.dumps(summary) + "\n")
+    return summary
+
+
+def _run_one(case: dict, k: int, folder: Path, end: float | None) -> dict:
+    done = folder / "done.json"
+    if done.exists():
+        return json.loads(done.read_text())
+    case_file = _write_variant(case, k, folder, end)
     started = time.monotonic()
     code = run_case(case_file, folder / "run")
-    summary = {"k": k, "exit": code, "wall_s": time.monotonic() - started}
-    if code != INTERRUPTED:  # a run stopped from outside runs again (from t = 0: its wall time stays whole)
-        done.write_text(json.dumps(summary) + "\n")
-    return summary
+    return _finished({"k": k, "exit": code, "wall_s": time.monotonic() - started}, folder)
+
+
+def _run_on_cluster(case: dict, ks: list[int], output: Path, end: float | None, scheduler: str | None,
+                    workers: int) -> list[dict]:
+    todo = [k for k in ks if not (output / f"k{k}" / "done.json").exists()]
+    tasks = [(launch_command(_write_variant(case, k, output / f"k{k}", end), output / f"k{k}" / "run"),
+              output / f"k{k}" / "launcher.log") for k in todo]
+    say(f"study: {len(todo)} runs on {'the cluster at ' + scheduler if scheduler else f'{workers} local workers'}")
+    for k, result in zip(todo, run_all(tasks, scheduler, workers)):
+        _finished({"k": k, **result}, output / f"k{k}")
+    return [json.loads((output / f"k{k}" / "done.json").read_text()) for k in ks]
 
 
 def _figures(summary: dict, folder: Path, reference: Recording | None, node: int | None) -> dict:
@@ -126,19 +148,23 @@ def _plot(rows: list[dict], file: Path) -> None:
     plt.close(fig)
 
 
-def coupling_study(case_file: Path | None, ks: list[int], output: Path | None, end: float | None = None) -> int:
+def coupling_study(case_file: Path | None, ks: list[int], output: Path | None, end: float | None = None,
+                   scheduler: str | None = None, workers: int = 1) -> int:
     case_file = (case_file or DEMO).resolve()
     with open(case_file, "rb") as f:
         case = tomllib.load(f)
     output = output or ROOT / "runs" / f"study-coupling-{case_file.stem}"
     ks = sorted(set(ks))
-    summaries = []
-    for k in ks:
-        say(f"study: k = {k}")
-        summaries.append(_run_one(case, k, output / f"k{k}", end))
-        if summaries[-1]["exit"] == INTERRUPTED:
-            say("study: interrupted; the same command runs the remaining k")
-            return INTERRUPTED
+    if scheduler or workers > 1:
+        summaries = _run_on_cluster(case, ks, output, end, scheduler, workers)
+    else:
+        summaries = []
+        for k in ks:
+            say(f"study: k = {k}")
+            summaries.append(_run_one(case, k, output / f"k{k}", end))
+            if summaries[-1]["exit"] == INTERRUPTED:
+                say("study: interrupted; the same command runs the remaining k")
+                return INTERRUPTED
     reference = node = None
     reference_file = output / f"k{ks[0]}" / "run" / "interface.h5"
     if reference_file.exists():

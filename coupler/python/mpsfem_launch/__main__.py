@@ -60,6 +60,9 @@ def main(argv: list[str] | None = None) -> int:
     study.add_argument("--pair", default=",".join(DEFAULT_PAIR), help="waves: two level probes for the reflection")
     study.add_argument("--output", type=Path,
                        help="study folder (default: runs/study-coupling-<case> or runs/study-waves)")
+    study.add_argument("--workers", type=int, default=1,
+                       help="coupling: run the study's runs as tasks of a dask LocalCluster with this many workers")
+    study.add_argument("--scheduler", help="coupling: the address of a running dask cluster to run them on instead")
     plot = commands.add_parser("plot", help="figures of a run: probe histories, peak pressures, snapshots, gauges")
     plot.add_argument("run", type=Path, help="a run's output folder (with fluid.h5 and case.toml)")
     plot.add_argument("--out", type=Path, help="folder for the figures (default: RUN/plots)")
@@ -94,7 +97,8 @@ def main(argv: list[str] | None = None) -> int:
                           args.gauge, pair)
     if args.command == "study":
         ks = [int(k) for k in args.k.split(",")]
-        return coupling_study(args.case, ks, args.output.resolve() if args.output else None, args.end)
+        return coupling_study(args.case, ks, args.output.resolve() if args.output else None, args.end,
+                              args.scheduler, args.workers)
     if args.command == "replay":
         replayer = replay_fluid if args.solver == "fluid" else replay_structure
         return replayer(args.run.resolve(), args.output.resolve() if args.output else None, args.tolerance)

@@ -1,0 +1,42 @@
+"""The independent runs of a study as tasks of dask.distributed: a LocalCluster on this machine (`--workers N`), or
+a running cluster (`--scheduler ADDRESS`; dask-jobqueue starts one on Slurm, PBS and the like). Each task is one
+`python -m mpsfem_launch run CASE --output FOLDER` in its own process, its launcher's output in
+FOLDER/launcher.log, so a worker needs the repository at the same path and the solvers built (./mpsfem setup).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def launch_command(case_file: Path, output: Path) -> list[str]:
+    return [sys.executable, "-m", "mpsfem_launch", "run", str(case_file), "--output", str(output)]
+
+
+def run_one(command: list[str], log: str) -> dict:
+    """One task: runs `command`, its output into `log`; the exit code and the wall time."""
+    started = time.monotonic()
+    Path(log).parent.mkdir(parents=True, exist_ok=True)
+    with open(log, "w") as out:
+        code = subprocess.run(command, stdout=out, stderr=subprocess.STDOUT).returncode
+    return {"exit": code, "wall_s": time.monotonic() - started}
+
+
+def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers: int) -> list[dict]:
+    """Runs (command, log) tasks on the cluster and returns their results in the tasks' order."""
+    from dask.distributed import Client, LocalCluster
+
+    cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                                  dashboard_address=None)
+    client = Client(scheduler) if scheduler else Client(cluster)
+    try:
+        # pure=False: a run is not a function of its arguments alone (it writes files), never deduplicated.
+        futures = [client.submit(run_one, command, str(log), pure=False) for command, log in tasks]
+        return client.gather(futures)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
