@@ -16,25 +16,14 @@ import importlib.util
 import numpy as np
 import pytest
 
-from coupled_runs import launch, open_recording, write_case
-from test_structure_added_mass import FLUID_ADDED_MASS, TOLERANCE, case_with
+from test_structure_added_mass import FLUID_ADDED_MASS, case_with, run_variant
 
 
-def run(tmp_path, name: str, coupler_added_mass: float | None, implicit: dict | None = None,
-        solver: str = "fem-beam"):
-    extra = {} if coupler_added_mass is None else {"added_mass": coupler_added_mass}
-    case = case_with(None, {**(implicit or {}), **extra})
+def run(tmp_path, name: str, coupler_added_mass: float | None, solver: str = "fem-beam"):
+    case = case_with(None, {} if coupler_added_mass is None else {"added_mass": coupler_added_mass})
     case["structure"]["solver"] = solver
-    out = tmp_path / name
-    out.mkdir()
-    result = launch(write_case(out / "case.toml", case), out / "run")
-    assert result.returncode == 0, result.stderr
-    with open_recording(out / "run") as f:
-        midspan = f["structure/result/displacement"][:, 5, 1]
-        passes = f["windows/iterations"][1:]
-        change = f["windows/change"][1:]
-    assert np.all(change <= TOLERANCE), "every window must converge"
-    return midspan, passes, (out / "run" / "logs" / "coupler.log").read_text()
+    run_dir, midspan, passes = run_variant(tmp_path, name, case)
+    return midspan, passes, (run_dir / "logs" / "coupler.log").read_text()
 
 
 @pytest.fixture(scope="module")

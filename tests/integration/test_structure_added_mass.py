@@ -40,7 +40,11 @@ def case_with(beam_added_mass: float | None, implicit: dict) -> dict:
 
 
 def run(tmp_path, name: str, beam_added_mass: float | None, implicit: dict | None = None):
-    case = case_with(beam_added_mass, implicit or {})
+    return run_variant(tmp_path, name, case_with(beam_added_mass, implicit or {}))
+
+
+def run_variant(tmp_path, name: str, case: dict):
+    """Runs `case` into tmp_path/name/run; every window must converge. The run, its mid-span deflection, its passes."""
     out = tmp_path / name
     out.mkdir()
     result = launch(write_case(out / "case.toml", case), out / "run")
