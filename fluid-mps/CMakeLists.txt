@@ -73,6 +73,8 @@ fluid_test(neighbours fluid)
 fluid_test(probes fluid)
 # Intervals taken in pieces where a step breaks the Courant limit (default suite).
 fluid_test(advance fluid)
+# The guards that stop a run, each tripped, and their messages (default suite).
+fluid_test(guards fluid)
 # The offset-free gradient and what stabilises it: pair stabilisation, particle shifting (default suite).
 fluid_test(stabilization fluid)
 
