@@ -107,7 +107,7 @@ def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs, measured)
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 39.0 mm at 0.224 s, -16.1% of the "
+@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 40.0 mm at 0.236 s, -14.0% of the "
                    "codes' mean 46.5 mm (10% asked)", strict=False)
 @pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak against the four codes' mean (issue 29)",
                        target="within 10% of the mean, at 0.20-0.28 s")
@@ -140,22 +140,22 @@ def obstacle_variant(tmp_path, name: str, overrides: dict, threads: int = 1) -> 
 
 
 @pytest.mark.validation
-@pytest.mark.timeout(4 * 5400)
-@pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak across PPE and structure tolerances, threads",
+@pytest.mark.timeout(5 * 5400)
+@pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak across PPE and structure tolerances, threads, solvers",
                        target="spread within 5%")
 def test_issue29_obstacle_peak_is_robust_within_5_percent(runs, tmp_path, measured):
     """Criterion 6's robustness: runs that differ only in the PPE tolerance (1e-6, 1e-8), the structure's tolerance
-    (1e-8, 1e-10) or the thread count (1, 2) peak within 5% of each other. Measured 2026-12-24: 39.1, 39.1, 38.3
-    and 38.7 mm (2.1%), about 8 min each on a free core. The criterion's other structure solver is not in the box
-    yet (issue 32)."""
+    (1e-8, 1e-10), the thread count (1, 2) or the structure solver (fem-beam, OpenSees) peak within 5% of each
+    other. Measured 2026-12-24, one run each: 40.0, 39.7, 39.6, 39.2 and 39.3 mm (2.0%), 8-13 min each."""
     peaks = {
         "as the case says": peak(tip_history(runs("elastic_obstacle"), 0, 0))[1],
         "PPE tolerance 1e-8": obstacle_variant(tmp_path, "ppe", {"fluid.ppe.tolerance": 1e-8}),
         "structure tolerance 1e-10": obstacle_variant(tmp_path, "structure", {"structure.tolerance": 1e-10}),
         "2 threads": obstacle_variant(tmp_path, "threads", {}, threads=2),
+        "OpenSees": obstacle_variant(tmp_path, "opensees", {"structure.solver": "opensees"}),
     }
     values = np.array(list(peaks.values()))
     spread = values.max() / values.min() - 1
     measured(f"spread {spread:.1%} ({values.min() * 1e3:.1f}-{values.max() * 1e3:.1f} mm)")
-    assert len(values) == 4
+    assert len(values) == 5
     assert spread <= 0.05, f"peaks {({k: round(v * 1e3, 2) for k, v in peaks.items()})} mm: spread {spread:.1%}"
