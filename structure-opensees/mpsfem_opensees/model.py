@@ -15,7 +15,6 @@ applied (the elements' rayleighForces), trapezoidal over each step as the extern
 
 from __future__ import annotations
 
-import io
 import math
 import os
 import sys
