@@ -6,7 +6,7 @@ namespace mpsfem::coupler {
 
 AddedMassRelaxation::AddedMassRelaxation(const StructureNodes& nodes, const std::vector<std::string>& bodies,
                                          const std::vector<BodyMass>& masses, double added_mass)
-    : ratio_(nodes.size(), 1.0), normal_(nodes.size(), Vec2::Zero()) {
+    : body_ratio_(bodies.size(), 1.0), ratio_(nodes.size(), 1.0), normal_(nodes.size(), Vec2::Zero()) {
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     double mass = -1.0;
     for (const BodyMass& m : masses)
@@ -14,6 +14,7 @@ AddedMassRelaxation::AddedMassRelaxation(const StructureNodes& nodes, const std:
     if (mass <= 0.0)
       throw std::runtime_error("[coupling.implicit] added_mass: the structure's body '" + bodies[b] +
                                "' is no flexible body of the case with a thickness and a material density");
+    body_ratio_[b] = mass / (mass + added_mass);
     // The body's axis from its first node to its last (protocol/SPEC.md: a body's nodes from its start to its end).
     std::vector<std::size_t> own;
     for (std::size_t i = 0; i < nodes.size(); ++i)
@@ -21,7 +22,7 @@ AddedMassRelaxation::AddedMassRelaxation(const StructureNodes& nodes, const std:
     if (own.size() < 2) continue;
     const Vec2 axis = (nodes.position[own.back()] - nodes.position[own.front()]).normalized();
     for (std::size_t i : own) {
-      ratio_[i] = mass / (mass + added_mass);
+      ratio_[i] = body_ratio_[b];
       normal_[i] = Vec2(-axis.y(), axis.x());
     }
   }

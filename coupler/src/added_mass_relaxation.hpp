@@ -27,10 +27,11 @@ class AddedMassRelaxation {
                       const std::vector<BodyMass>& masses, double added_mass);
   // W r on the implicit scheme's vector (displacements, then velocities times the window; node-major u, v, theta).
   Eigen::VectorXd apply(const Eigen::VectorXd& residual) const;
-  double ratio_of_node(std::size_t node) const { return ratio_[node]; }
+  double ratio_of_body(std::size_t body) const { return body_ratio_[body]; }
 
  private:
-  std::vector<double> ratio_;   // m_s / (m_s + m_a) per node
+  std::vector<double> body_ratio_;  // m_s / (m_s + m_a) per body
+  std::vector<double> ratio_;       // the same per node (1 for a node of no body)
   std::vector<Vec2> normal_;    // the body's reference normal per node
 };
 

@@ -214,12 +214,8 @@ void run_schedule(protocol::Hub& hub, const Settings& s, const Interface& interf
     added_mass.emplace(interface.nodes, interface.bodies, s.flexible_bodies, is.added_mass);
     acceleration->stabilise_with(&*added_mass);
     for (std::size_t b = 0; b < interface.bodies.size(); ++b)
-      for (std::size_t i = 0; i < m; ++i)
-        if (interface.nodes.body[i] == static_cast<int>(b)) {
-          std::fprintf(stderr, "coupler: added-mass stabilisation of '%s': m_a = %g kg/m^2, normal step %.3g\n",
-                       interface.bodies[b].c_str(), is.added_mass, added_mass->ratio_of_node(i));
-          break;
-        }
+      std::fprintf(stderr, "coupler: added-mass stabilisation of '%s': m_a = %g kg/m^2, normal step %.3g\n",
+                   interface.bodies[b].c_str(), is.added_mass, added_mass->ratio_of_body(b));
   }
   UnconvergedWarnings unconverged;
   // Where the fluid's walls are when a window starts: the end of the motion the last window accepted (the
