@@ -11,6 +11,9 @@ from pathlib import Path
 
 from mpsfem_analysis.pack import PackError, pack
 from mpsfem_analysis.plot import plot_run
+from mpsfem_analysis.stability_study import DEFAULT_DENSITIES, SCHEMES, STIFFNESS_E, stability_study
+from mpsfem_analysis.stability_study import DEFAULT_END as STABILITY_END
+from mpsfem_analysis.stability_study import DEFAULT_K as STABILITY_K
 from mpsfem_analysis.study import DEFAULT_K, coupling_study
 from mpsfem_analysis.wave_study import DEFAULT_CASES, DEFAULT_DT, DEFAULT_GAUGE, DEFAULT_PAIR, wave_study
 
@@ -49,20 +52,32 @@ def main(argv: list[str] | None = None) -> int:
                         help="the largest difference allowed, relative to the field's largest recorded value "
                              "(default: fluid 0, bit for bit; structure 1e-9)")
     study = commands.add_parser("study", help="measure a speed-accuracy trade over several runs (resumable)")
-    study.add_argument("what", choices=["coupling", "waves"])
-    study.add_argument("case", nargs="?", type=Path, help="coupling: a coupled case (default: the demo)")
-    study.add_argument("--k", default=",".join(map(str, DEFAULT_K)), help="coupling: substep counts, e.g. 1,5,20")
+    study.add_argument("what", choices=["coupling", "waves", "stability"])
+    study.add_argument("case", nargs="?", type=Path,
+                       help="coupling: a coupled case (default: the demo); stability: one with a flexible body "
+                            "(default: cases/elastic_gate.toml)")
+    study.add_argument("--k", help="coupling, stability: substep counts, e.g. 1,5,20 (default: coupling "
+                                   + ",".join(map(str, DEFAULT_K)) + "; stability " + ",".join(map(str, STABILITY_K)) + ")")
+    study.add_argument("--densities", default=",".join(f"{d:g}" for d in DEFAULT_DENSITIES),
+                       help="stability: the flexible body's densities [kg/m^3], comma-separated")
+    study.add_argument("--stiffness", default=",".join(f"{e:g}" for e in STIFFNESS_E),
+                       help="stability: Young's moduli [Pa] run at the case's density and k = 10 (empty: none)")
+    study.add_argument("--schemes", default=",".join(SCHEMES), help="stability: coupling schemes, from " + ", ".join(SCHEMES))
+    study.add_argument("--spacing", type=float, help="stability: the fluid's particle spacing [m] (default: the case's)")
     study.add_argument("--cases", help="waves: wave-tank cases, comma-separated (default: " + ",".join(DEFAULT_CASES) + ")")
     study.add_argument("--dt", default=",".join(DEFAULT_DT),
                        help="waves: time-step settings, comma-separated: fixed (the case's dt), a dt in s, adaptive, adaptive:DTMAX")
-    study.add_argument("--end", type=float, help="simulated end time [s] (default: the case's [time] end)")
+    study.add_argument("--end", type=float, help="simulated end time [s] (default: the case's [time] end; stability "
+                                                 f"{STABILITY_END:g})")
     study.add_argument("--gauge", default=DEFAULT_GAUGE, help="waves: level probe for height, phase and period")
     study.add_argument("--pair", default=",".join(DEFAULT_PAIR), help="waves: two level probes for the reflection")
     study.add_argument("--output", type=Path,
-                       help="study folder (default: runs/study-coupling-<case> or runs/study-waves)")
+                       help="study folder (default: runs/study-coupling-<case>, runs/study-waves or runs/study-stability)")
     study.add_argument("--workers", type=int, default=1,
-                       help="coupling: run the study's runs as tasks of a dask LocalCluster with this many workers")
-    study.add_argument("--scheduler", help="coupling: the address of a running dask cluster to run them on instead")
+                       help="coupling, stability: run the study's runs as tasks of a dask LocalCluster with this many "
+                            "workers")
+    study.add_argument("--scheduler", help="coupling, stability: the address of a running dask cluster to run them on "
+                                           "instead")
     plot = commands.add_parser("plot", help="figures of a run: probe histories, peak pressures, snapshots, gauges")
     plot.add_argument("run", type=Path, help="a run's output folder (with fluid.h5 and case.toml)")
     plot.add_argument("--out", type=Path, help="folder for the figures (default: RUN/plots)")
@@ -95,8 +110,17 @@ def main(argv: list[str] | None = None) -> int:
             parser.error("--pair: expected two level probes, e.g. gauge_3.0,gauge_4.0")
         return wave_study(cases, args.dt.split(","), args.end, args.output.resolve() if args.output else None,
                           args.gauge, pair)
+    if args.command == "study" and args.what == "stability":
+        ks = [int(k) for k in args.k.split(",")] if args.k else list(STABILITY_K)
+        densities = [float(d) for d in args.densities.split(",")]
+        stiffness = [float(e) for e in args.stiffness.split(",") if e.strip()]
+        schemes = args.schemes.split(",")
+        if not set(schemes) <= set(SCHEMES):
+            parser.error(f"--schemes: expected some of {', '.join(SCHEMES)}, got {args.schemes}")
+        return stability_study(args.output.resolve() if args.output else None, densities, ks, args.spacing,
+                               args.end or STABILITY_END, args.case, args.scheduler, args.workers, stiffness, schemes)
     if args.command == "study":
-        ks = [int(k) for k in args.k.split(",")]
+        ks = [int(k) for k in args.k.split(",")] if args.k else list(DEFAULT_K)
         return coupling_study(args.case, ks, args.output.resolve() if args.output else None, args.end,
                               args.scheduler, args.workers)
     if args.command == "replay":

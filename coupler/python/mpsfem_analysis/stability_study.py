@@ -1,0 +1,222 @@
+"""`./mpsfem study stability`: where the coupling holds, as a map over the structure-to-fluid density ratio, the
+coupling scheme and k, plus the stiffness extremes, on one small coupled case (the elastic gate by default, at
+its own spacing, its first 0.02 s: 400 windows at k = 1, four at k = 100; a minute or two per run).
+
+Every run ends as one of
+- `stable`: it reached the end time;
+- `stopped by guard NAME at t`: a guard of one of the programs stopped it, NAME from GUARDS, with the guard's own
+  message (quantity and place) beside it;
+- `diverged at t`: it stopped any other way (a crash, a failed solve), with the last line of the process that
+  stopped first.
+Each run lives in OUTPUT/<name>/ (case.toml, run/, launcher.log, done.json) and is skipped when it finished there,
+so the study resumes. The runs go one after the other, or as tasks of a dask cluster (`--workers N`, `--scheduler
+ADDRESS`: engine.py). The table is OUTPUT/map.csv, the plot OUTPUT/map.png.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import tomli_w
+
+from mpsfem_launch.run import INTERRUPTED, say
+from mpsfem_launch.scene import ROOT
+
+from .coupling_metrics import Recording
+from .engine import launch_command, run_all, run_one
+
+BASE_CASE = ROOT / "cases" / "elastic_gate.toml"
+DEFAULT_END = 0.02
+DEFAULT_DENSITIES = (100.0, 1100.0, 8000.0)
+DEFAULT_K = (1, 10, 100)
+SCHEMES = ("staggered", "aitken", "iqn-ils")
+# The stiffness extremes, run at the case's own density and k = 10: a gate that bends by about the water depth, and
+# a steel one whose first period lies far below the structure step.
+STIFFNESS_E = (0.1e6, 200e9)
+STIFFNESS_K = 10
+
+# A guard's name and the words its message is told apart by (in the order tried: the first match names it).
+GUARDS = (
+    ("not_finite", "is not finite"),
+    ("max_speed", "above the safe speed"),
+    ("courant", "gives Courant number"),
+    ("ppe_residual", "the pressure solve"),
+    ("interface_residual", "did not converge: no pass came within"),
+    ("structure_newton", "Newton did not converge"),
+)
+
+COLUMNS = ("name", "density", "density_ratio", "E", "scheme", "k", "outcome", "guard", "reached_s", "passes",
+           "wall_s", "detail")
+
+
+@dataclass(frozen=True)
+class Variant:
+    density: float
+    scheme: str
+    k: int
+    E: float | None = None  # None: the case's own
+
+    @property
+    def name(self) -> str:
+        stiffness = "" if self.E is None else f"-E{self.E:g}"
+        return f"rho{self.density:g}-{self.scheme}-k{self.k}{stiffness}"
+
+
+def grid(densities, ks, stiffness=STIFFNESS_E, schemes=SCHEMES, case_density: float = 1100.0) -> list[Variant]:
+    runs = [Variant(rho, scheme, k) for rho in densities for scheme in schemes for k in ks]
+    runs += [Variant(case_density, scheme, STIFFNESS_K, E) for E in stiffness for scheme in schemes]
+    return runs
+
+
+def variant_case(case: dict, v: Variant, spacing: float | None, end: float) -> dict:
+    """The case with one run's density, scheme, k and (where given) Young's modulus on its flexible bodies."""
+    out = json.loads(json.dumps(case))  # deep copy
+    out["time"]["end"] = end
+    if spacing is not None:
+        out["fluid"]["spacing"] = spacing
+    out["fluid"]["output_every"] = 10**9  # no snapshots but the first: the map needs the recording only
+    coupling = out.setdefault("coupling", {})
+    coupling["substeps"] = v.k
+    coupling["record"] = "windows"
+    if v.scheme == "staggered":
+        coupling["scheme"] = "staggered"
+        coupling.pop("implicit", None)
+    else:
+        coupling["scheme"] = "implicit"
+        coupling.setdefault("implicit", {})["acceleration"] = v.scheme
+    for body in out.get("bodies", []):
+        if body.get("flexible"):
+            body["material"]["density"] = v.density
+            if v.E is not None:
+                body["material"]["E"] = v.E
+    return out
+
+
+def _write_variant(case: dict, v: Variant, folder: Path, spacing: float | None, end: float) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    case_file = folder / "case.toml"
+    case_file.write_bytes(tomli_w.dumps(variant_case(case, v, spacing, end)).encode())
+    return case_file
+
+
+def classify(exit_code: int, log_text: str, reached: float, end: float) -> tuple[str, str, str]:
+    """(outcome, guard, detail) of a finished run from its exit code and its launcher's output."""
+    if exit_code == 0 and reached >= end * (1 - 1e-9):
+        return "stable", "", ""
+    lines = [line.strip() for line in log_text.splitlines() if line.strip()]
+    for guard, words in GUARDS:
+        for line in lines:
+            if words in line:
+                return f"stopped by guard {guard} at {reached:.4g} s", guard, line
+    headline = next((line for line in lines if line.startswith("run failed") or "run failed:" in line), "")
+    last = lines[-1] if lines else f"exit {exit_code}"
+    return f"diverged at {reached:.4g} s", "", f"{headline} | {last}" if headline else last
+
+
+def _reached_and_passes(run: Path) -> tuple[float, float]:
+    """The simulated time the recording reached and the mean passes per window (NaN where unreadable)."""
+    try:
+        r = Recording.read(run / "interface.h5")
+    except (OSError, KeyError, ValueError):
+        return 0.0, math.nan
+    from mpsfem_protocol import SECONDS_PER_TICK
+
+    if len(r.ticks) == 0:
+        return 0.0, math.nan
+    passes = float(r.iterations[1:].mean()) if len(r.iterations) > 1 else math.nan
+    return float(r.ticks[-1]) * SECONDS_PER_TICK, passes
+
+
+def _row(v: Variant, folder: Path, end: float, fluid_density: float) -> dict:
+    summary = json.loads((folder / "done.json").read_text())
+    reached, passes = _reached_and_passes(folder / "run")
+    log = folder / "launcher.log"
+    outcome, guard, detail = classify(summary["exit"], log.read_text(errors="replace") if log.exists() else "",
+                                      reached, end)
+    return {"name": v.name, "density": v.density, "density_ratio": v.density / fluid_density,
+            "E": "" if v.E is None else v.E, "scheme": v.scheme, "k": v.k, "outcome": outcome, "guard": guard,
+            "reached_s": f"{reached:.6g}", "passes": "" if math.isnan(passes) else f"{passes:.3g}",
+            "wall_s": f"{summary['wall_s']:.1f}", "detail": re.sub(r"\s+", " ", detail)[:300]}
+
+
+def _run_serial(case: dict, todo: list[Variant], output: Path, spacing: float | None, end: float) -> int:
+    """One after the other, each as the cluster runs it (a launcher process, its output in launcher.log)."""
+    for v in todo:
+        folder = output / v.name
+        say(f"study stability: {v.name}")
+        case_file = _write_variant(case, v, folder, spacing, end)
+        result = run_one(launch_command(case_file, folder / "run"), str(folder / "launcher.log"))
+        if result["exit"] == INTERRUPTED:
+            return INTERRUPTED
+        (folder / "done.json").write_text(json.dumps(result) + "\n")
+    return 0
+
+
+def _plot(rows: list[dict], file: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colours = {"stable": "tab:green", "guard": "tab:orange", "diverged": "tab:red"}
+    fig, axes = plt.subplots(1, len(SCHEMES), figsize=(4 * len(SCHEMES), 3.6), sharey=True)
+    for ax, scheme in zip(axes, SCHEMES):  # every scheme's panel, so that maps of different studies compare
+        for row in rows:
+            if row["scheme"] != scheme or row["E"] != "":
+                continue
+            kind = "stable" if row["outcome"] == "stable" else ("guard" if row["guard"] else "diverged")
+            ax.scatter(row["density_ratio"], row["k"], s=140, c=colours[kind], edgecolors="k")
+            if kind != "stable":
+                ax.annotate(f"{float(row['reached_s']):.3g} s", (row["density_ratio"], row["k"]), fontsize=7,
+                            xytext=(6, 6), textcoords="offset points")
+        ax.set(xscale="log", yscale="log", xlabel="structure / fluid density", title=scheme)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("k (fluid steps per structure step)")
+    for kind, colour in colours.items():
+        axes[-1].scatter([], [], c=colour, edgecolors="k", label={"guard": "stopped by a guard"}.get(kind, kind))
+    axes[-1].legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(file, dpi=120)
+    plt.close(fig)
+
+
+def stability_study(output: Path | None, densities, ks, spacing: float | None = None, end: float = DEFAULT_END,
+                    case_file: Path | None = None, scheduler: str | None = None, workers: int = 1,
+                    stiffness=STIFFNESS_E, schemes=SCHEMES) -> int:
+    case_file = (case_file or BASE_CASE).resolve()
+    with open(case_file, "rb") as f:
+        case = tomllib.load(f)
+    output = output or ROOT / "runs" / "study-stability"
+    flexible = [b for b in case.get("bodies", []) if b.get("flexible")]
+    if not flexible:
+        raise SystemExit(f"study stability: {case_file} has no flexible body to vary")
+    variants = grid(densities, ks, stiffness, schemes, case_density=float(flexible[0]["material"]["density"]))
+    todo = [v for v in variants if not (output / v.name / "done.json").exists()]
+    l0 = spacing if spacing is not None else case["fluid"]["spacing"]
+    say(f"study stability: {len(variants)} runs, {len(todo)} to run, l0 = {l0:g} m, to t = {end:g} s")
+    if scheduler or workers > 1:
+        tasks = [(launch_command(_write_variant(case, v, output / v.name, spacing, end), output / v.name / "run"),
+                  output / v.name / "launcher.log") for v in todo]
+        for v, result in zip(todo, run_all(tasks, scheduler, workers)):
+            if result["exit"] != INTERRUPTED:
+                (output / v.name / "done.json").write_text(json.dumps(result) + "\n")
+    elif _run_serial(case, todo, output, spacing, end) == INTERRUPTED:
+        say("study stability: interrupted; the same command runs the remaining ones")
+        return INTERRUPTED
+    fluid_density = float(case.get("fluid", {}).get("density", 1000.0))
+    rows = [_row(v, output / v.name, end, fluid_density) for v in variants if (output / v.name / "done.json").exists()]
+    with open(output / "map.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    _plot(rows, output / "map.png")
+    for row in rows:
+        print(f"{row['name']:32s} {row['outcome']:44s} passes {row['passes'] or '-':>5s} wall {row['wall_s']:>7s} s")
+    say(f"study stability: table and plot in {output}")
+    return 0

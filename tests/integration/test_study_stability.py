@@ -1,0 +1,69 @@
+"""`mpsfem study stability` (issue 33): each run of the map ends as stable, stopped by a named guard (with the
+guard's own message) or diverged, and a second call keeps the finished runs."""
+
+from __future__ import annotations
+
+import csv
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import tomli_w
+
+from mpsfem_analysis.stability_study import BASE_CASE, classify
+
+END = 0.002  # s: 40 fluid steps of the gate, enough to start the coupling and to trip a guard
+
+
+def study(output: Path, case: Path, *extra: str) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "mpsfem_launch", "study", "stability", str(case), "--densities", "1100",
+               "--k", "10", "--schemes", "iqn-ils", "--stiffness", "", "--end", str(END), "--output", str(output),
+               *extra]
+    return subprocess.run(command, capture_output=True, text=True, timeout=600, env=dict(os.environ))
+
+
+def rows(output: Path) -> list[dict]:
+    with open(output / "map.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_run_that_reaches_the_end_is_stable_and_is_not_run_again(tmp_path):
+    first = study(tmp_path, BASE_CASE)
+    assert first.returncode == 0, first.stderr
+    table = rows(tmp_path)
+    assert len(table) == 1
+    row = table[0]
+    assert row["outcome"] == "stable" and row["guard"] == ""
+    assert abs(float(row["reached_s"]) - END) < 1e-9
+    assert float(row["passes"]) >= 1.0 and row["scheme"] == "iqn-ils" and row["k"] == "10"
+    done = tmp_path / row["name"] / "done.json"
+    stamp = done.stat().st_mtime_ns
+    second = study(tmp_path, BASE_CASE)
+    assert second.returncode == 0, second.stderr
+    assert done.stat().st_mtime_ns == stamp and "0 to run" in second.stderr
+
+
+def test_a_run_a_guard_stops_names_the_guard_and_its_message(tmp_path):
+    with open(BASE_CASE, "rb") as f:
+        case = tomllib.load(f)
+    case["fluid"]["max_speed"] = 0.05  # m/s: the falling column is faster within a few steps
+    slow = tmp_path / "gate_max_speed.toml"
+    slow.write_bytes(tomli_w.dumps(case).encode())
+    result = study(tmp_path / "study", slow)
+    assert result.returncode == 0, result.stderr
+    (row,) = rows(tmp_path / "study")
+    assert row["guard"] == "max_speed"
+    assert row["outcome"].startswith("stopped by guard max_speed at ")
+    assert "above the safe speed 0.05 m/s" in row["detail"]
+    assert float(row["reached_s"]) < END
+
+
+def test_the_outcome_of_a_run_that_stopped_without_a_guard_is_diverged():
+    log = "mpsfem: run failed: structure was killed by SIGSEGV\n  coupler   exit 3   coupler: structure failed: disconnected\n"
+    outcome, guard, detail = classify(1, log, 0.0125, 0.1)
+    assert outcome == "diverged at 0.0125 s" and guard == ""
+    assert "killed by SIGSEGV" in detail
+    assert classify(0, "", 0.1, 0.1)[0] == "stable"
+    assert classify(0, "", 0.05, 0.1)[0] == "diverged at 0.05 s"  # a run that ended early is not stable
