@@ -1,5 +1,10 @@
 #include "mpsfem/structure/energy.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
 namespace mpsfem::structure {
 
 EnergyAccount::EnergyAccount(const StructuralSystem& system, const DynamicState& initial,
@@ -50,6 +55,22 @@ void EnergyAccount::resume(const Energies& accumulated, double initial_energy, c
 double EnergyAccount::balance_error() const {
   return energies_.kinetic + energies_.strain + energies_.damping - energies_.external - energies_.stabilisation -
          initial_energy_;
+}
+
+void check_energy_growth(const EnergyAccount& account, double limit) {
+  const Energies& e = account.energies();
+  const double moved = std::max({std::abs(e.external), e.kinetic + e.strain, e.damping, std::abs(e.stabilisation),
+                                 std::abs(account.initial_energy())});
+  const double growth = account.balance_error();
+  // The floor keeps round-off at rest (all terms near zero) from counting as growth.
+  if (growth <= limit * moved + 1e-12) return;
+  throw EnergyGrowth(fmt::format(
+      "the energy of the structure grew {:.4g} J/m beyond what its loads put in (kinetic {:.4g} + strain {:.4g} + "
+      "damped {:.4g} - work {:.4g} - stabilisation {:.4g} - initial {:.4g}), {:.3g}% of the energy moved ({:.4g} "
+      "J/m), above the {:g}% of [structure] energy_growth_limit: the time integration is creating energy; a smaller "
+      "[time] dt or [coupling] substeps may help",
+      growth, e.kinetic, e.strain, e.damping, e.external, e.stabilisation, account.initial_energy(),
+      100.0 * growth / std::max(moved, 1e-300), moved, 100.0 * limit));
 }
 
 }  // namespace mpsfem::structure

@@ -58,7 +58,7 @@ void warn_of_added_mass_without_fluid(const StructureCase& setup) {
 // Standalone under the case's analytic load ([structure.load]; none: self weight only).
 void run_analytic(const StructureCase& setup, const fs::path& output_file) {
   warn_of_added_mass_without_fluid(setup);
-  StructureSolver solver(setup.bodies, setup.newmark, setup.newton, setup.gravity);
+  StructureSolver solver(setup.bodies, setup.newmark, setup.newton, setup.gravity, setup.energy_growth_limit);
   const auto load_at = [&](double t) -> Eigen::VectorXd {
     return setup.load ? setup.load->at(solver.model(), t) : Eigen::VectorXd::Zero(solver.model().dof_count());
   };
@@ -81,7 +81,7 @@ void run_analytic(const StructureCase& setup, const fs::path& output_file) {
 
 // Standalone replay of a coupled run's recorded nodal loads, steps as recorded.
 void run_recorded(const StructureCase& setup, const fs::path& loads_file, const fs::path& output_file) {
-  StructureSolver solver(setup.bodies, setup.newmark, setup.newton, setup.gravity);
+  StructureSolver solver(setup.bodies, setup.newmark, setup.newton, setup.gravity, setup.energy_growth_limit);
   const RecordedLoads loads = read_recorded_loads(loads_file, solver.model().node_count());
   if (loads.expected_velocities.empty()) warn_of_added_mass_without_fluid(setup);
   if (loads.ticks.empty()) throw std::runtime_error(loads_file.string() + ": no recorded steps");

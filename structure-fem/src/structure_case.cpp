@@ -161,6 +161,7 @@ StructureCase read_structure_case(cases::CaseFile& file, bool standalone) {
     out.newmark.gamma = structure->number_or("newmark_gamma", 0.5, Bounds::positive());
     out.newton.tolerance = structure->number_or("tolerance", 1e-8, Bounds::positive());
     out.newton.max_iterations = static_cast<int>(structure->integer_or("max_iterations", 30, Bounds::at_least(1)));
+    out.energy_growth_limit = structure->number_or("energy_growth_limit", out.energy_growth_limit, Bounds::positive());
     if (structure->has("gravity")) out.gravity = point(*structure, "gravity");
     if (std::optional<Section> load = structure->optional_table("load")) out.load = read_load(*load, out.bodies);
     structure->finish();

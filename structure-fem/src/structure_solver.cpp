@@ -8,12 +8,13 @@
 namespace mpsfem::structure {
 
 StructureSolver::StructureSolver(std::vector<BodySpec> bodies, NewmarkParameters newmark, NewtonSettings newton,
-                                 Eigen::Vector2d gravity)
+                                 Eigen::Vector2d gravity, double energy_growth_limit)
     : model_(std::move(bodies)),
       system_(model_),
       newmark_(newmark),
       newton_(newton),
-      gravity_load_(gravity_load(model_, gravity)) {}
+      gravity_load_(gravity_load(model_, gravity)),
+      energy_growth_limit_(energy_growth_limit) {}
 
 Eigen::VectorXd StructureSolver::reduced_load(const Eigen::VectorXd& external) const {
   if (external.size() != model_.dof_count())
@@ -46,6 +47,7 @@ StepReport StructureSolver::advance(double dt, const Eigen::VectorXd& external, 
   const StepReport report = integrator_->step(force, with);
   energy_->record(integrator_->state(), force, with,
                   system_.has_deformational_damping() ? &integrator_->damping_force() : nullptr);
+  check_energy_growth(*energy_, energy_growth_limit_);
   return report;
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "beam_fixtures.hpp"
@@ -64,6 +65,50 @@ TEST(StructureDynamics, UndampedEnergyConservedOver1000Periods) {
                                     node_dof(model, 0, 4, 1));
   RecordProperty("worst_energy_error", testing::figure(run.worst_energy_error));
   EXPECT_LT(run.worst_energy_error, 1e-8);
+}
+
+// Issue 33: the guard on energy growth. A state that moves without any load having done work holds energy from
+// nowhere: the guard stops it and says how much, against what, and which key sets the limit. The free vibration of
+// 1000 periods above keeps its balance to 1e-8 and passes the same guard at every step.
+TEST(StructureDynamics, EnergyGuardStopsAStateThatHoldsEnergyNoLoadPutIn) {
+  const BeamModel model({strip(4, Support::Clamped, Support::Free)});
+  const BeamSystem system(model);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(system.size());
+  EnergyAccount account(system, initial_state(system, zero, zero, zero), zero);
+  DynamicState moving{zero, Eigen::VectorXd::Constant(system.size(), 1e-3), zero};
+  account.record(moving, zero);
+  ASSERT_GT(account.balance_error(), 0.0);
+  std::string message;
+  try {
+    check_energy_growth(account, 0.01);
+  } catch (const EnergyGrowth& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("the energy of the structure grew"), std::string::npos) << message;
+  EXPECT_NE(message.find("kinetic"), std::string::npos) << message;
+  EXPECT_NE(message.find("[structure] energy_growth_limit"), std::string::npos) << message;
+}
+
+TEST(StructureDynamics, EnergyGuardLetsAConservedOrDampedMotionPass) {
+  const BeamModel model({strip(4, Support::Clamped, Support::Free)});
+  const BeamSystem system(model);
+  Eigen::VectorXd tip_load = Eigen::VectorXd::Zero(model.dof_count());
+  tip_load[node_dof(model, 0, 4, 1)] = -100.0;
+  const Eigen::VectorXd start = solve_static(system, system.restrict(tip_load));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(system.size());
+  const double period = 2 * kPi / natural_modes(system.stiffness(), system.mass(), 1).omega[0];
+  Newmark newmark(system, period / 20, initial_state(system, start, zero, zero));
+  EnergyAccount account(system, newmark.state(), zero);
+  for (int n = 0; n < 400; ++n) {
+    newmark.step(zero);
+    account.record(newmark.state(), zero);
+    ASSERT_NO_THROW(check_energy_growth(account, 1e-6)) << "step " << n;  // even a limit 1e4 times tighter
+  }
+  // Energy lost (numerical dissipation, a negative balance) is never growth.
+  DynamicState at_rest{zero, zero, zero};
+  account.record(at_rest, zero);
+  EXPECT_LT(account.balance_error(), 0.0);
+  EXPECT_NO_THROW(check_energy_growth(account, 1e-6));
 }
 
 TEST(StructureDynamics, PeriodMatchesModalAnalysis) {

@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 SUPPORTS = ("clamped", "pinned", "roller", "free")
-STRUCTURE_KEYS = ("solver", "newmark_beta", "newmark_gamma", "tolerance", "max_iterations", "gravity", "load")
+STRUCTURE_KEYS = ("solver", "newmark_beta", "newmark_gamma", "tolerance", "max_iterations", "energy_growth_limit",
+                  "gravity", "load")
 MATERIAL_KEYS = ("E", "nu", "density")
 BEAM_KEYS = ("elements", "start", "end", "nonlinear", "plane", "alpha1", "alpha2", "damping_ratios",
              "damping_frequencies", "supports")
@@ -73,6 +74,7 @@ class StructureCase:
     gamma: float = 0.5
     tolerance: float = 1e-8
     max_iterations: int = 30
+    energy_growth_limit: float = 0.01  # the energy guard, as fem-beam's (model.py: check_energy_growth)
     gravity: tuple[float, float] = (0.0, 0.0)
     load: Load | None = None
     end: float | None = None  # [time], standalone runs
@@ -272,6 +274,7 @@ def read_case(file: Path, standalone: bool = False) -> StructureCase:
     out.gamma = r.number(structure, "structure", "newmark_gamma", 0.5, positive=True)
     out.tolerance = r.number(structure, "structure", "tolerance", 1e-8, positive=True)
     out.max_iterations = r.integer(structure, "structure", "max_iterations", 30, low=1)
+    out.energy_growth_limit = r.number(structure, "structure", "energy_growth_limit", 0.01, positive=True)
     if "gravity" in structure:
         out.gravity = r.numbers(structure, "structure", "gravity", 2)
     if "load" in structure:

@@ -44,6 +44,24 @@ with _quiet():
     import openseespy.opensees as ops
 
 
+class EnergyGrowth(RuntimeError):
+    """The guard on the structure's energy (fem-beam's check_energy_growth, structure-fem/src/energy.cpp)."""
+
+
+def check_energy_growth(e: "Energies", initial_energy: float, limit: float) -> None:
+    """Raises EnergyGrowth where the energy held beyond what the loads put in exceeds `limit` of the energy moved."""
+    moved = max(abs(e.external), e.kinetic + e.strain, e.damping, abs(e.stabilisation), abs(initial_energy))
+    growth = e.kinetic + e.strain + e.damping - e.external - e.stabilisation - initial_energy
+    if growth <= limit * moved + 1e-12:  # the floor: round-off at rest
+        return
+    raise EnergyGrowth(
+        f"the energy of the structure grew {growth:.4g} J/m beyond what its loads put in (kinetic {e.kinetic:.4g} + "
+        f"strain {e.strain:.4g} + damped {e.damping:.4g} - work {e.external:.4g} - stabilisation {e.stabilisation:.4g} "
+        f"- initial {initial_energy:.4g}), {100 * growth / max(moved, 1e-300):.3g}% of the energy moved ({moved:.4g} "
+        f"J/m), above the {100 * limit:g}% of [structure] energy_growth_limit: the time integration is creating "
+        "energy; a smaller [time] dt or [coupling] substeps may help")
+
+
 class StepError(RuntimeError):
     """OpenSees could not take a step (Newton did not converge)."""
 
@@ -382,6 +400,7 @@ class OpenSeesBeams:
         self.damping_force = damping_force
         self.force = force
         self._measure()
+        check_energy_growth(self.energies, self.initial_energy, self.case.energy_growth_limit)
         self.iterations = iterations if self.model.nonlinear else 0
         return self.iterations
 

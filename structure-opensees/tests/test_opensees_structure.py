@@ -29,7 +29,7 @@ NONLINEAR_CASE = ROOT / "structure-fem" / "tests" / "cases" / "two_bodies_nonlin
 sys.path.insert(0, str(HERE.parent))
 pytest.importorskip("openseespy.opensees", reason="openseespy not installed (requirements.txt)")
 from mpsfem_opensees.case import CaseError, read_case  # noqa: E402
-from mpsfem_opensees.model import OpenSeesBeams  # noqa: E402
+from mpsfem_opensees.model import EnergyGrowth, Energies, OpenSeesBeams, check_energy_growth  # noqa: E402
 
 needs_build = pytest.mark.skipif(not (FEM.exists() and COUPLER.exists()),
                                  reason=f"mpsfem-structure / mpsfem-coupler not built in {BUILD}")
@@ -307,3 +307,11 @@ def test_resume_from_a_row_of_structure_h5(tmp_path: Path) -> None:
     np.testing.assert_array_equal(ticks, np.arange(9) * dt)
     with pytest.raises(Exception, match="start_ticks"):
         CoupledStructure(case, tmp_path / "none.h5").configure(config(4 * dt))
+
+
+def test_energy_guard_stops_energy_no_load_put_in_and_lets_losses_pass() -> None:
+    """Issue 33: the same guard as fem-beam's, on the same figures of the account."""
+    with pytest.raises(EnergyGrowth, match=r"the energy of the structure grew 0.02 J/m .*\[structure\] energy_growth_limit"):
+        check_energy_growth(Energies(kinetic=0.52, strain=0.5, external=1.0), 0.0, 0.01)  # 2% of 1 J/m moved
+    check_energy_growth(Energies(kinetic=0.5, strain=0.505, external=1.0), 0.0, 0.01)  # 0.5%: within the limit
+    check_energy_growth(Energies(kinetic=0.1, strain=0.2, external=1.0), 0.0, 0.01)  # lost energy is never growth

@@ -49,6 +49,7 @@ GUARDS = (
     ("ppe_residual", "the pressure solve"),
     ("interface_residual", "did not converge: no pass came within"),
     ("structure_newton", "Newton did not converge"),
+    ("structure_energy", "the energy of the structure grew"),
 )
 
 COLUMNS = ("name", "density", "density_ratio", "E", "scheme", "k", "outcome", "guard", "reached_s", "passes",

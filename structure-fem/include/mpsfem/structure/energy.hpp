@@ -16,6 +16,8 @@
 
 #include <Eigen/Dense>
 
+#include <stdexcept>
+
 #include "mpsfem/structure/newmark.hpp"
 #include "mpsfem/structure/system.hpp"
 
@@ -62,5 +64,17 @@ class EnergyAccount {
   Energies energies_;
   double initial_energy_ = 0.0;
 };
+
+// The guard on the structure's energy: throws EnergyGrowth when the account's balance error (the energy the
+// structure holds beyond what its loads put in and its damping took out) exceeds `limit` times the energy moved
+// so far (the largest of |work|, kinetic + strain, damped, |stabilisation| and the initial energy). Average-
+// acceleration Newmark keeps the balance to round-off on a linear body and to about 4e-5 of the energy moved on the
+// corotational elastic gate, so growth beyond a per cent is the integration creating energy. A loss (numerical
+// dissipation, negative balance) never trips it.
+class EnergyGrowth : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+void check_energy_growth(const EnergyAccount& account, double limit);
 
 }  // namespace mpsfem::structure

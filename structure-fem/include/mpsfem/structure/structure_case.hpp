@@ -22,6 +22,7 @@ struct StructureCase {
   NewmarkParameters newmark;
   NewtonSettings newton;
   Eigen::Vector2d gravity = Eigen::Vector2d::Zero();
+  double energy_growth_limit = 0.01;  // check_energy_growth() (energy.hpp)
   std::optional<AnalyticLoad> load;  // [structure.load]
   std::optional<TimeSpan> time;      // [time], read for standalone runs
 };

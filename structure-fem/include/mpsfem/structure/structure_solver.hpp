@@ -16,8 +16,9 @@ namespace mpsfem::structure {
 
 class StructureSolver {
  public:
+  // energy_growth_limit: the guard of check_energy_growth() after every step (energy.hpp).
   StructureSolver(std::vector<BodySpec> bodies, NewmarkParameters newmark, NewtonSettings newton,
-                  Eigen::Vector2d gravity);
+                  Eigen::Vector2d gravity, double energy_growth_limit = 0.01);
   StructureSolver(const StructureSolver&) = delete;  // system_ refers to model_
   StructureSolver& operator=(const StructureSolver&) = delete;
 
@@ -71,6 +72,7 @@ class StructureSolver {
   Eigen::VectorXd gravity_load_;
   std::optional<Newmark> integrator_;
   std::optional<EnergyAccount> energy_;
+  double energy_growth_limit_;
 };
 
 }  // namespace mpsfem::structure
