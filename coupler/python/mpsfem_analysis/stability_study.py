@@ -115,9 +115,12 @@ def classify(exit_code: int, log_text: str, reached: float, end: float) -> tuple
         for line in lines:
             if words in line:
                 return f"stopped by guard {guard} at {reached:.4g} s", guard, line
-    headline = next((line for line in lines if line.startswith("run failed") or "run failed:" in line), "")
-    last = lines[-1] if lines else f"exit {exit_code}"
-    return f"diverged at {reached:.4g} s", "", f"{headline} | {last}" if headline else last
+    # The launcher's headline names the process that stopped first; the line after it, that process's last words.
+    headline = next((k for k, line in enumerate(lines) if "run failed:" in line), None)
+    if headline is None:
+        return f"diverged at {reached:.4g} s", "", lines[-1] if lines else f"exit {exit_code}"
+    said = lines[headline + 1] if headline + 1 < len(lines) else ""
+    return f"diverged at {reached:.4g} s", "", f"{lines[headline]} | {said}" if said else lines[headline]
 
 
 def _reached_and_passes(run: Path) -> tuple[float, float]:
@@ -143,7 +146,8 @@ def _row(v: Variant, folder: Path, end: float, fluid_density: float) -> dict:
     return {"name": v.name, "density": v.density, "density_ratio": v.density / fluid_density,
             "E": "" if v.E is None else v.E, "scheme": v.scheme, "k": v.k, "outcome": outcome, "guard": guard,
             "reached_s": f"{reached:.6g}", "passes": "" if math.isnan(passes) else f"{passes:.3g}",
-            "wall_s": f"{summary['wall_s']:.1f}", "detail": re.sub(r"\s+", " ", detail)[:300]}
+            "wall_s": f"{summary['wall_s']:.1f}",
+            "detail": re.sub(r"\s+", " ", detail.replace(f"{folder}/", "")).removeprefix("mpsfem: ")[:300]}
 
 
 def _run_serial(case: dict, todo: list[Variant], output: Path, spacing: float | None, end: float) -> int:
@@ -179,10 +183,10 @@ def _plot(rows: list[dict], file: Path) -> None:
         ax.set(xscale="log", yscale="log", xlabel="structure / fluid density", title=scheme)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("k (fluid steps per structure step)")
-    for kind, colour in colours.items():
-        axes[-1].scatter([], [], c=colour, edgecolors="k", label={"guard": "stopped by a guard"}.get(kind, kind))
-    axes[-1].legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+    handles = [axes[0].scatter([], [], c=colour, edgecolors="k", label={"guard": "stopped by a guard"}.get(kind, kind))
+               for kind, colour in colours.items()]
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(file, dpi=120)
     plt.close(fig)
 
