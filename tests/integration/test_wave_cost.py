@@ -4,6 +4,7 @@ settings it takes, that each run covers the span at its own step, and that the s
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
@@ -39,6 +40,15 @@ def test_bench_takes_the_nearest_state_and_every_setting_and_the_table_shows_it(
     assert rows["dt0.002"]["steps"] == 100  # 0.2 s at 2e-3 s
     assert rows["adaptive0.001"]["steps"] == pytest.approx(0.2 / 0.00075, abs=1.5)  # the fake's 1e-3, 5e-4, ...
     assert not (tmp_path / "study" / "bench").exists()  # its runs are removed
+    with open(tmp_path / "study" / "waves.csv") as f:  # issue 30's table, one row per setting and thread count
+        written = {r["dt_setting"]: r for r in csv.DictReader(f)}
+    assert list(next(iter(written.values()))) == ["spacing", "dt_setting", "particles", "threads", "ms_per_step",
+                                                  "wall_s_per_sim_s", "ppe_iterations", "date"]
+    assert set(written) == set(rows)
+    for setting, r in rows.items():
+        assert float(written[setting]["ms_per_step"]) == pytest.approx(r["ms_per_step"], abs=0.051)
+        assert float(written[setting]["wall_s_per_sim_s"]) == pytest.approx(r["wall_per_simulated_s"], abs=0.051)
+        assert written[setting]["threads"] == "1" and float(written[setting]["spacing"]) == r["spacing"]
     again = study(case, tmp_path / "study", "fixed,adaptive:0.001", end=12.0)
     assert again.returncode == 0 and "running tiny_tank" not in again.stderr
     table = {r["dt_setting"]: r for r in table_rows(tmp_path / "study")}

@@ -19,6 +19,8 @@ STUDY/wave_cost.json, from which `./mpsfem study waves` adds them to its table a
 from __future__ import annotations
 
 import argparse
+import csv
+import datetime
 import json
 import math
 import os
@@ -133,7 +135,8 @@ def _measure(case_name: str, case: dict, snapshot: Path, t0: float, setting: tup
             os.environ.pop("OMP_NUM_THREADS")
         else:
             os.environ["OMP_NUM_THREADS"] = previous
-    row = {"case": case_name, "setting": label, "threads": threads, "from_s": t0, "span_s": span,
+    row = {"case": case_name, "spacing": float(case["fluid"]["spacing"]), "setting": label, "threads": threads,
+           "from_s": t0, "span_s": span,
            "exit": code, "wall_s": wall, "steps": 0, "ms_per_step": math.nan, "ppe_iterations": math.nan,
            "wall_per_simulated_s": math.nan}
     try:
@@ -144,7 +147,8 @@ def _measure(case_name: str, case: dict, snapshot: Path, t0: float, setting: tup
     if code == 0 and len(steps):
         covered = float(steps[-1, 0]) - t0
         row.update(steps=len(steps), ms_per_step=1e3 * wall / len(steps), ppe_iterations=float(steps[:, 2].mean()),
-                   wall_per_simulated_s=wall / covered)
+                   wall_per_simulated_s=wall / covered,
+                   particles=int(steps[-1, 5]) if steps.shape[1] > 5 else None)  # fluid particles at the end
     shutil.rmtree(folder, ignore_errors=True)
     return row
 
@@ -165,7 +169,23 @@ def _table(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def wave_cost(study: Path, at: float, span: float, threads: list[int]) -> int:
+CSV_COLUMNS = ("spacing", "dt_setting", "particles", "threads", "ms_per_step", "wall_s_per_sim_s", "ppe_iterations",
+               "date")
+
+
+def _write_csv(rows: list[dict], file: Path) -> None:
+    file.parent.mkdir(parents=True, exist_ok=True)
+    today = datetime.date.today().isoformat()
+    with open(file, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(CSV_COLUMNS)
+        for r in rows:
+            writer.writerow([f"{r['spacing']:g}", r["setting"], "" if r.get("particles") is None else r["particles"],
+                             r["threads"], f"{r['ms_per_step']:.1f}", f"{r['wall_per_simulated_s']:.1f}",
+                             f"{r['ppe_iterations']:.2f}", today])
+
+
+def wave_cost(study: Path, at: float, span: float, threads: list[int], csv_file: Path | None = None) -> int:
     runs = _study_runs(study)
     if not runs:
         say(f"bench waves: {study}: no study runs there (folders with done.json and case.toml)")
@@ -194,8 +214,10 @@ def wave_cost(study: Path, at: float, span: float, threads: list[int]) -> int:
                 rows.append(row)
     shutil.rmtree(study / "bench", ignore_errors=True)
     (study / COST_FILE).write_text(json.dumps({"at_s": at, "span_s": span, "threads": threads, "runs": rows}, indent=1) + "\n")
+    csv_file = csv_file or study / "waves.csv"
+    _write_csv(rows, csv_file)
     print(_table(rows))
-    say(f"bench waves: figures in {study / COST_FILE}")
+    say(f"bench waves: figures in {study / COST_FILE} and {csv_file}")
     return 0 if all(r["exit"] == 0 for r in rows) else 1
 
 
@@ -207,7 +229,13 @@ def main(argv: list[str]) -> int:
                              "case with none is run from t = 0 to it first (its cost is printed; kept in STUDY/states/)")
     parser.add_argument("--span", type=float, default=0.1, help="simulated seconds per measured run")
     parser.add_argument("--threads", default="1,2", help="OpenMP thread counts, comma-separated")
+    parser.add_argument("--csv", type=Path,
+                        help="the table as CSV (default: docs/results/bench/waves.csv for the project's own study, "
+                             "STUDY/waves.csv for any other)")
     args = parser.parse_args(argv)
     if not args.span > 0:
         parser.error("--span: must be positive")
-    return wave_cost(args.study.resolve(), args.at, args.span, [int(n) for n in args.threads.split(",")])
+    study = args.study.resolve()
+    csv_file = args.csv or (ROOT / "docs" / "results" / "bench" / "waves.csv"
+                            if study == (ROOT / "runs" / "study-waves").resolve() else None)
+    return wave_cost(study, args.at, args.span, [int(n) for n in args.threads.split(",")], csv_file)
