@@ -4,6 +4,7 @@ guard's own message) or diverged, and a second call keeps the finished runs."""
 from __future__ import annotations
 
 import csv
+import math
 import os
 import subprocess
 import sys
@@ -67,3 +68,25 @@ def test_the_outcome_of_a_run_that_stopped_without_a_guard_is_diverged():
     assert "killed by SIGSEGV" in detail
     assert classify(0, "", 0.1, 0.1)[0] == "stable"
     assert classify(0, "", 0.05, 0.1)[0] == "diverged at 0.05 s"  # a run that ended early is not stable
+
+
+def test_the_fluid_grid_sets_the_height_from_the_steepness_and_the_step_as_named():
+    from mpsfem_analysis.stability_study import FLUID_CASE, FluidVariant, fluid_grid, fluid_variant_case
+    from mpsfem_analysis.wave_analysis import wave_from_case
+
+    with open(FLUID_CASE, "rb") as f:
+        case = tomllib.load(f)
+    wavelength = wave_from_case(case).wavelength
+    # Linear dispersion solved here on its own: omega^2 = g k tanh(k h), T = 1.2 s, h = 1.05 m.
+    omega, g, h = 2 * math.pi / case["wavemaker"]["period"], 9.81, 1.05
+    k = omega**2 / g
+    for _ in range(100):
+        k = omega**2 / (g * math.tanh(k * h))
+    assert abs(wavelength - 2 * math.pi / k) < 1e-3 * wavelength
+    variants = fluid_grid()
+    assert len({v.name for v in variants}) == len(variants) == 7
+    breaking = fluid_variant_case(case, FluidVariant(0.13, None), wavelength, 0.03, 4.0)
+    assert abs(breaking["wavemaker"]["height"] - 0.13 * wavelength) < 1e-12
+    assert breaking["fluid"]["adaptive_time_step"] is True and breaking["fluid"]["spacing"] == 0.03
+    fixed = fluid_variant_case(case, FluidVariant(0.07, 8e-3), wavelength, 0.03, 4.0)
+    assert fixed["fluid"]["adaptive_time_step"] is False and fixed["time"]["dt"] == 8e-3 and fixed["time"]["end"] == 4.0

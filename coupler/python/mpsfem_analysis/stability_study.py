@@ -8,9 +8,12 @@ Every run ends as one of
   message (quantity and place) beside it;
 - `diverged at t`: it stopped any other way (a crash, a failed solve), with the last line of the process that
   stopped first.
+`--grid fluid` maps the fluid alone instead: the wave tank (`cases/wave_tank_dx0.015.toml` at l0 = 0.03 m, its first
+4 s) over the wave's steepness H/L up to breaking, Courant-limited, and at one steepness over fixed steps up to and
+past the Courant limit.
 Each run lives in OUTPUT/<name>/ (case.toml, run/, launcher.log, done.json) and is skipped when it finished there,
 so the study resumes. The runs go one after the other, or as tasks of a dask cluster (`--workers N`, `--scheduler
-ADDRESS`: engine.py). The table is OUTPUT/map.csv, the plot OUTPUT/map.png.
+ADDRESS`: engine.py). The table is OUTPUT/map.csv, the plot OUTPUT/map.png (fluid: fluid_map.csv, fluid_map.png).
 """
 
 from __future__ import annotations
@@ -41,6 +44,13 @@ SCHEMES = ("staggered", "aitken", "iqn-ils")
 STIFFNESS_E = (0.1e6, 200e9)
 STIFFNESS_K = 10
 
+FLUID_CASE = ROOT / "cases" / "wave_tank_dx0.015.toml"
+FLUID_SPACING = 0.03
+FLUID_END = 4.0
+FLUID_STEEPNESS = (0.03, 0.07, 0.10, 0.13)  # H/L of the linear wave; 0.12-0.14 breaks
+FLUID_FIXED_DT = (2e-3, 4e-3, 8e-3)  # s, at FLUID_DT_STEEPNESS: the last two past the Courant limit at 1-2 m/s
+FLUID_DT_STEEPNESS = 0.07
+
 # A guard's name and the words its message is told apart by (in the order tried: the first match names it).
 GUARDS = (
     ("not_finite", "is not finite"),
@@ -54,6 +64,7 @@ GUARDS = (
 
 COLUMNS = ("name", "density", "density_ratio", "E", "scheme", "k", "outcome", "guard", "reached_s", "passes",
            "wall_s", "detail")
+FLUID_COLUMNS = ("name", "steepness", "height_m", "spacing", "dt", "outcome", "guard", "reached_s", "wall_s", "detail")
 
 
 @dataclass(frozen=True)
@@ -67,6 +78,33 @@ class Variant:
     def name(self) -> str:
         stiffness = "" if self.E is None else f"-E{self.E:g}"
         return f"rho{self.density:g}-{self.scheme}-k{self.k}{stiffness}"
+
+
+@dataclass(frozen=True)
+class FluidVariant:
+    steepness: float
+    dt: float | None  # None: Courant-limited, at most the case's dt
+
+    @property
+    def name(self) -> str:
+        return f"steep{self.steepness:g}-{'courant' if self.dt is None else f'dt{self.dt:g}'}"
+
+
+def fluid_grid() -> list[FluidVariant]:
+    runs = [FluidVariant(s, None) for s in FLUID_STEEPNESS]
+    return runs + [FluidVariant(FLUID_DT_STEEPNESS, dt) for dt in FLUID_FIXED_DT]
+
+
+def fluid_variant_case(case: dict, v: FluidVariant, wavelength: float, spacing: float, end: float) -> dict:
+    out = json.loads(json.dumps(case))
+    out["time"]["end"] = end
+    out["fluid"]["spacing"] = spacing
+    out["fluid"]["output_every"] = 10**9
+    out["wavemaker"]["height"] = v.steepness * wavelength
+    out["fluid"]["adaptive_time_step"] = v.dt is None
+    if v.dt is not None:
+        out["time"]["dt"] = v.dt
+    return out
 
 
 def grid(densities, ks, stiffness=STIFFNESS_E, schemes=SCHEMES, case_density: float = 1100.0) -> list[Variant]:
@@ -99,10 +137,10 @@ def variant_case(case: dict, v: Variant, spacing: float | None, end: float) -> d
     return out
 
 
-def _write_variant(case: dict, v: Variant, folder: Path, spacing: float | None, end: float) -> Path:
+def _write_case(case: dict, folder: Path) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     case_file = folder / "case.toml"
-    case_file.write_bytes(tomli_w.dumps(variant_case(case, v, spacing, end)).encode())
+    case_file.write_bytes(tomli_w.dumps(case).encode())
     return case_file
 
 
@@ -137,30 +175,61 @@ def _reached_and_passes(run: Path) -> tuple[float, float]:
     return float(r.ticks[-1]) * SECONDS_PER_TICK, passes
 
 
-def _row(v: Variant, folder: Path, end: float, fluid_density: float) -> dict:
+def _fluid_reached(run: Path) -> float:
+    """The simulated time of the fluid's last recorded step (0 where there is none)."""
+    from .wave_study import UNREADABLE, read_fluid
+
+    try:
+        steps, _ = read_fluid(run / "fluid.h5")
+    except UNREADABLE:
+        return 0.0
+    return float(steps[-1, 0]) if len(steps) else 0.0
+
+
+def _outcome(folder: Path, reached: float, end: float) -> tuple[dict, str, str, str]:
     summary = json.loads((folder / "done.json").read_text())
-    reached, passes = _reached_and_passes(folder / "run")
     log = folder / "launcher.log"
     outcome, guard, detail = classify(summary["exit"], log.read_text(errors="replace") if log.exists() else "",
                                       reached, end)
+    detail = re.sub(r"\s+", " ", detail.replace(f"{folder}/", "")).removeprefix("mpsfem: ")[:300]
+    return summary, outcome, guard, detail
+
+
+def _fluid_row(v: FluidVariant, folder: Path, end: float, height: float, spacing: float) -> dict:
+    reached = _fluid_reached(folder / "run")
+    summary, outcome, guard, detail = _outcome(folder, reached, end)
+    return {"name": v.name, "steepness": v.steepness, "height_m": f"{height:.4g}", "spacing": spacing,
+            "dt": "courant" if v.dt is None else v.dt, "outcome": outcome, "guard": guard, "reached_s": f"{reached:.6g}",
+            "wall_s": f"{summary['wall_s']:.1f}", "detail": detail}
+
+
+def _row(v: Variant, folder: Path, end: float, fluid_density: float) -> dict:
+    reached, passes = _reached_and_passes(folder / "run")
+    summary, outcome, guard, detail = _outcome(folder, reached, end)
     return {"name": v.name, "density": v.density, "density_ratio": v.density / fluid_density,
             "E": "" if v.E is None else v.E, "scheme": v.scheme, "k": v.k, "outcome": outcome, "guard": guard,
             "reached_s": f"{reached:.6g}", "passes": "" if math.isnan(passes) else f"{passes:.3g}",
-            "wall_s": f"{summary['wall_s']:.1f}",
-            "detail": re.sub(r"\s+", " ", detail.replace(f"{folder}/", "")).removeprefix("mpsfem: ")[:300]}
+            "wall_s": f"{summary['wall_s']:.1f}", "detail": detail}
 
 
-def _run_serial(case: dict, todo: list[Variant], output: Path, spacing: float | None, end: float) -> int:
-    """One after the other, each as the cluster runs it (a launcher process, its output in launcher.log)."""
-    for v in todo:
-        folder = output / v.name
-        say(f"study stability: {v.name}")
-        case_file = _write_variant(case, v, folder, spacing, end)
-        result = run_one(launch_command(case_file, folder / "run"), str(folder / "launcher.log"))
-        if result["exit"] == INTERRUPTED:
-            return INTERRUPTED
-        (folder / "done.json").write_text(json.dumps(result) + "\n")
-    return 0
+def _run(todo: list[tuple[str, dict]], output: Path, scheduler: str | None, workers: int) -> int:
+    """Runs each (name, case) into OUTPUT/name/: one after the other, each as the cluster runs it (a launcher process,
+    its output in launcher.log), or as tasks of a dask cluster. INTERRUPTED when stopped from outside."""
+    commands = [(name, launch_command(_write_case(case, output / name), output / name / "run")) for name, case in todo]
+    if scheduler or workers > 1:
+        tasks = [(command, output / name / "launcher.log") for name, command in commands]
+        results = run_all(tasks, scheduler, workers)
+    else:
+        results = []
+        for name, command in commands:
+            say(f"study stability: {name}")
+            results.append(run_one(command, str(output / name / "launcher.log")))
+            if results[-1]["exit"] == INTERRUPTED:
+                break
+    for (name, _), result in zip(commands, results):
+        if result["exit"] != INTERRUPTED:
+            (output / name / "done.json").write_text(json.dumps(result) + "\n")
+    return INTERRUPTED if any(r["exit"] == INTERRUPTED for r in results) else 0
 
 
 def _plot(rows: list[dict], file: Path) -> None:
@@ -191,6 +260,13 @@ def _plot(rows: list[dict], file: Path) -> None:
     plt.close(fig)
 
 
+def _write_csv(rows: list[dict], columns, file: Path) -> None:
+    with open(file, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
 def stability_study(output: Path | None, densities, ks, spacing: float | None = None, end: float = DEFAULT_END,
                     case_file: Path | None = None, scheduler: str | None = None, workers: int = 1,
                     stiffness=STIFFNESS_E, schemes=SCHEMES) -> int:
@@ -202,26 +278,71 @@ def stability_study(output: Path | None, densities, ks, spacing: float | None = 
     if not flexible:
         raise SystemExit(f"study stability: {case_file} has no flexible body to vary")
     variants = grid(densities, ks, stiffness, schemes, case_density=float(flexible[0]["material"]["density"]))
-    todo = [v for v in variants if not (output / v.name / "done.json").exists()]
+    todo = [(v.name, variant_case(case, v, spacing, end)) for v in variants
+            if not (output / v.name / "done.json").exists()]
     l0 = spacing if spacing is not None else case["fluid"]["spacing"]
     say(f"study stability: {len(variants)} runs, {len(todo)} to run, l0 = {l0:g} m, to t = {end:g} s")
-    if scheduler or workers > 1:
-        tasks = [(launch_command(_write_variant(case, v, output / v.name, spacing, end), output / v.name / "run"),
-                  output / v.name / "launcher.log") for v in todo]
-        for v, result in zip(todo, run_all(tasks, scheduler, workers)):
-            if result["exit"] != INTERRUPTED:
-                (output / v.name / "done.json").write_text(json.dumps(result) + "\n")
-    elif _run_serial(case, todo, output, spacing, end) == INTERRUPTED:
+    if _run(todo, output, scheduler, workers) == INTERRUPTED:
         say("study stability: interrupted; the same command runs the remaining ones")
         return INTERRUPTED
     fluid_density = float(case.get("fluid", {}).get("density", 1000.0))
     rows = [_row(v, output / v.name, end, fluid_density) for v in variants if (output / v.name / "done.json").exists()]
-    with open(output / "map.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
+    _write_csv(rows, COLUMNS, output / "map.csv")
     _plot(rows, output / "map.png")
     for row in rows:
         print(f"{row['name']:32s} {row['outcome']:44s} passes {row['passes'] or '-':>5s} wall {row['wall_s']:>7s} s")
+    say(f"study stability: table and plot in {output}")
+    return 0
+
+
+def _fluid_plot(rows: list[dict], file: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    steps = ["courant"] + [f"{dt:g}" for dt in FLUID_FIXED_DT]
+    for row in rows:
+        y = steps.index("courant" if row["dt"] == "courant" else f"{float(row['dt']):g}")
+        kind = "stable" if row["outcome"] == "stable" else ("guard" if row["guard"] else "diverged")
+        colour = {"stable": "tab:green", "guard": "tab:orange", "diverged": "tab:red"}[kind]
+        ax.scatter(float(row["steepness"]), y, s=140, c=colour, edgecolors="k")
+        if kind != "stable":
+            ax.annotate(f"{row['guard'] or 'diverged'} at {float(row['reached_s']):.3g} s",
+                        (float(row["steepness"]), y), fontsize=7, xytext=(6, 6), textcoords="offset points")
+    ax.set_yticks(range(len(steps)), ["Courant-limited"] + [f"fixed {s} s" for s in steps[1:]])
+    ax.set(xlabel="wave steepness H/L", title="wave tank, l0 = 0.03 m: green stable, orange a guard")
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(file, dpi=120)
+    plt.close(fig)
+
+
+def fluid_stability_study(output: Path | None, spacing: float | None = None, end: float | None = None,
+                          scheduler: str | None = None, workers: int = 1) -> int:
+    """The fluid rows of the map: the wave tank over steepness and time step (FLUID_* above)."""
+    from .wave_analysis import wave_from_case
+
+    with open(FLUID_CASE, "rb") as f:
+        case = tomllib.load(f)
+    output = output or ROOT / "runs" / "study-stability-fluid"
+    spacing = spacing or FLUID_SPACING
+    end = end or FLUID_END
+    wavelength = wave_from_case(case).wavelength
+    variants = fluid_grid()
+    todo = [(v.name, fluid_variant_case(case, v, wavelength, spacing, end)) for v in variants
+            if not (output / v.name / "done.json").exists()]
+    say(f"study stability --grid fluid: {len(variants)} runs, {len(todo)} to run, l0 = {spacing:g} m, to t = {end:g} "
+        f"s, L = {wavelength:.3f} m")
+    if _run(todo, output, scheduler, workers) == INTERRUPTED:
+        say("study stability: interrupted; the same command runs the remaining ones")
+        return INTERRUPTED
+    rows = [_fluid_row(v, output / v.name, end, v.steepness * wavelength, spacing) for v in variants
+            if (output / v.name / "done.json").exists()]
+    _write_csv(rows, FLUID_COLUMNS, output / "fluid_map.csv")
+    _fluid_plot(rows, output / "fluid_map.png")
+    for row in rows:
+        print(f"{row['name']:24s} H = {row['height_m']:>6s} m  {row['outcome']:44s} wall {row['wall_s']:>7s} s")
     say(f"study stability: table and plot in {output}")
     return 0

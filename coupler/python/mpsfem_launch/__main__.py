@@ -11,7 +11,7 @@ from pathlib import Path
 
 from mpsfem_analysis.pack import PackError, pack
 from mpsfem_analysis.plot import plot_run
-from mpsfem_analysis.stability_study import DEFAULT_DENSITIES, SCHEMES, STIFFNESS_E, stability_study
+from mpsfem_analysis.stability_study import DEFAULT_DENSITIES, SCHEMES, STIFFNESS_E, fluid_stability_study, stability_study
 from mpsfem_analysis.stability_study import DEFAULT_END as STABILITY_END
 from mpsfem_analysis.stability_study import DEFAULT_K as STABILITY_K
 from mpsfem_analysis.study import DEFAULT_K, coupling_study
@@ -58,6 +58,9 @@ def main(argv: list[str] | None = None) -> int:
                             "(default: cases/elastic_gate.toml)")
     study.add_argument("--k", help="coupling, stability: substep counts, e.g. 1,5,20 (default: coupling "
                                    + ",".join(map(str, DEFAULT_K)) + "; stability " + ",".join(map(str, STABILITY_K)) + ")")
+    study.add_argument("--grid", choices=["coupling", "fluid"], default="coupling",
+                       help="stability: the coupling map on a flexible body, or the fluid's wave tank over steepness "
+                            "and time step")
     study.add_argument("--densities", default=",".join(f"{d:g}" for d in DEFAULT_DENSITIES),
                        help="stability: the flexible body's densities [kg/m^3], comma-separated")
     study.add_argument("--stiffness", default=",".join(f"{e:g}" for e in STIFFNESS_E),
@@ -110,6 +113,9 @@ def main(argv: list[str] | None = None) -> int:
             parser.error("--pair: expected two level probes, e.g. gauge_3.0,gauge_4.0")
         return wave_study(cases, args.dt.split(","), args.end, args.output.resolve() if args.output else None,
                           args.gauge, pair)
+    if args.command == "study" and args.what == "stability" and args.grid == "fluid":
+        return fluid_stability_study(args.output.resolve() if args.output else None, args.spacing, args.end,
+                                     args.scheduler, args.workers)
     if args.command == "study" and args.what == "stability":
         ks = [int(k) for k in args.k.split(",")] if args.k else list(STABILITY_K)
         densities = [float(d) for d in args.densities.split(",")]
