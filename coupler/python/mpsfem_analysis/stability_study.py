@@ -215,21 +215,22 @@ def _row(v: Variant, folder: Path, end: float, fluid_density: float) -> dict:
 def _run(todo: list[tuple[str, dict]], output: Path, scheduler: str | None, workers: int) -> int:
     """Runs each (name, case) into OUTPUT/name/: one after the other, each as the cluster runs it (a launcher process,
     its output in launcher.log), or as tasks of a dask cluster. INTERRUPTED when stopped from outside."""
+    def finished(name: str, result: dict) -> bool:
+        if result["exit"] == INTERRUPTED:  # run again next time
+            return False
+        (output / name / "done.json").write_text(json.dumps(result) + "\n")
+        return True
+
     commands = [(name, launch_command(_write_case(case, output / name), output / name / "run")) for name, case in todo]
     if scheduler or workers > 1:
         tasks = [(command, output / name / "launcher.log") for name, command in commands]
-        results = run_all(tasks, scheduler, workers)
-    else:
-        results = []
-        for name, command in commands:
-            say(f"study stability: {name}")
-            results.append(run_one(command, str(output / name / "launcher.log")))
-            if results[-1]["exit"] == INTERRUPTED:
-                break
-    for (name, _), result in zip(commands, results):
-        if result["exit"] != INTERRUPTED:
-            (output / name / "done.json").write_text(json.dumps(result) + "\n")
-    return INTERRUPTED if any(r["exit"] == INTERRUPTED for r in results) else 0
+        done = [finished(name, result) for (name, _), result in zip(commands, run_all(tasks, scheduler, workers))]
+        return 0 if all(done) else INTERRUPTED
+    for name, command in commands:  # each kept as soon as it ends, so that a killed study loses one run at most
+        say(f"study stability: {name}")
+        if not finished(name, run_one(command, str(output / name / "launcher.log"))):
+            return INTERRUPTED
+    return 0
 
 
 def _plot(rows: list[dict], file: Path) -> None:
