@@ -261,11 +261,17 @@ def _plot(rows: list[dict], file: Path) -> None:
     plt.close(fig)
 
 
-def _write_csv(rows: list[dict], columns, file: Path) -> None:
-    with open(file, "w", newline="") as f:
+def _report(rows: list[dict], columns, stem: Path, plot, line) -> int:
+    """The table (STEM.csv), the plot (STEM.png) and one printed line per run."""
+    with open(stem.with_suffix(".csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=columns)
         writer.writeheader()
         writer.writerows(rows)
+    plot(rows, stem.with_suffix(".png"))
+    for row in rows:
+        print(line(row))
+    say(f"study stability: table and plot in {stem.parent}")
+    return 0
 
 
 def stability_study(output: Path | None, densities, ks, spacing: float | None = None, end: float = DEFAULT_END,
@@ -288,12 +294,8 @@ def stability_study(output: Path | None, densities, ks, spacing: float | None = 
         return INTERRUPTED
     fluid_density = float(case.get("fluid", {}).get("density", 1000.0))
     rows = [_row(v, output / v.name, end, fluid_density) for v in variants if (output / v.name / "done.json").exists()]
-    _write_csv(rows, COLUMNS, output / "map.csv")
-    _plot(rows, output / "map.png")
-    for row in rows:
-        print(f"{row['name']:32s} {row['outcome']:44s} passes {row['passes'] or '-':>5s} wall {row['wall_s']:>7s} s")
-    say(f"study stability: table and plot in {output}")
-    return 0
+    return _report(rows, COLUMNS, output / "map", _plot,
+                   lambda r: f"{r['name']:32s} {r['outcome']:44s} passes {r['passes'] or '-':>5s} wall {r['wall_s']:>7s} s")
 
 
 def _fluid_plot(rows: list[dict], file: Path) -> None:
@@ -341,9 +343,5 @@ def fluid_stability_study(output: Path | None, spacing: float | None = None, end
         return INTERRUPTED
     rows = [_fluid_row(v, output / v.name, end, v.steepness * wavelength, spacing) for v in variants
             if (output / v.name / "done.json").exists()]
-    _write_csv(rows, FLUID_COLUMNS, output / "fluid_map.csv")
-    _fluid_plot(rows, output / "fluid_map.png")
-    for row in rows:
-        print(f"{row['name']:24s} H = {row['height_m']:>6s} m  {row['outcome']:44s} wall {row['wall_s']:>7s} s")
-    say(f"study stability: table and plot in {output}")
-    return 0
+    return _report(rows, FLUID_COLUMNS, output / "fluid_map", _fluid_plot,
+                   lambda r: f"{r['name']:24s} H = {r['height_m']:>6s} m  {r['outcome']:44s} wall {r['wall_s']:>7s} s")
