@@ -48,7 +48,7 @@ FLUID_CASE = ROOT / "cases" / "wave_tank_dx0.015.toml"
 FLUID_SPACING = 0.03
 FLUID_END = 4.0
 FLUID_STEEPNESS = (0.03, 0.07, 0.10, 0.13)  # H/L of the linear wave; 0.12-0.14 breaks
-FLUID_FIXED_DT = (2e-3, 4e-3, 8e-3)  # s, at FLUID_DT_STEEPNESS: the last two past the Courant limit at 1-2 m/s
+FLUID_FIXED_DT = (2e-3, 4e-3, 8e-3)  # s, at FLUID_DT_STEEPNESS: past Courant 0.2 from 3, 1.5, 0.75 m/s at l0 = 0.03 m
 FLUID_DT_STEEPNESS = 0.07
 
 # A guard's name and the words its message is told apart by (in the order tried: the first match names it).
