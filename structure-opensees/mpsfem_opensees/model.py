@@ -48,10 +48,15 @@ class EnergyGrowth(RuntimeError):
     """The guard on the structure's energy (fem-beam's check_energy_growth, structure-fem/src/energy.cpp)."""
 
 
+def balance_error(e: "Energies", initial_energy: float) -> float:
+    """kinetic + strain + damped - work - stabilisation - initial: zero up to round-off when the account is exact."""
+    return e.kinetic + e.strain + e.damping - e.external - e.stabilisation - initial_energy
+
+
 def check_energy_growth(e: "Energies", initial_energy: float, limit: float) -> None:
     """Raises EnergyGrowth where the energy held beyond what the loads put in exceeds `limit` of the energy moved."""
     moved = max(abs(e.external), e.kinetic + e.strain, e.damping, abs(e.stabilisation), abs(initial_energy))
-    growth = e.kinetic + e.strain + e.damping - e.external - e.stabilisation - initial_energy
+    growth = balance_error(e, initial_energy)
     if growth <= limit * moved + 1e-12:  # the floor: round-off at rest
         return
     raise EnergyGrowth(
@@ -406,8 +411,7 @@ class OpenSeesBeams:
 
     @property
     def balance_error(self) -> float:
-        e = self.energies
-        return e.kinetic + e.strain + e.damping - e.external - e.stabilisation - self.initial_energy
+        return balance_error(self.energies, self.initial_energy)
 
     def checkpoint(self) -> Checkpoint:
         return Checkpoint(self.displacement.copy(), self.velocity.copy(), self.acceleration.copy(), self.force.copy(),
