@@ -30,9 +30,12 @@ import tomli_w
 
 from mpsfem_launch.run import INTERRUPTED, say
 from mpsfem_launch.scene import ROOT
+from mpsfem_protocol import SECONDS_PER_TICK
 
 from .coupling_metrics import Recording
 from .engine import launch_command, run_all, run_one
+from .wave_analysis import wave_from_case
+from .wave_study import UNREADABLE, read_fluid
 
 BASE_CASE = ROOT / "cases" / "elastic_gate.toml"
 DEFAULT_END = 0.02
@@ -167,8 +170,6 @@ def _reached_and_passes(run: Path) -> tuple[float, float]:
         r = Recording.read(run / "interface.h5")
     except (OSError, KeyError, ValueError):
         return 0.0, math.nan
-    from mpsfem_protocol import SECONDS_PER_TICK
-
     if len(r.ticks) == 0:
         return 0.0, math.nan
     passes = float(r.iterations[1:].mean()) if len(r.iterations) > 1 else math.nan
@@ -177,8 +178,6 @@ def _reached_and_passes(run: Path) -> tuple[float, float]:
 
 def _fluid_reached(run: Path) -> float:
     """The simulated time of the fluid's last recorded step (0 where there is none)."""
-    from .wave_study import UNREADABLE, read_fluid
-
     try:
         steps, _ = read_fluid(run / "fluid.h5")
     except UNREADABLE:
@@ -233,20 +232,27 @@ def _run(todo: list[tuple[str, dict]], output: Path, scheduler: str | None, work
     return 0
 
 
+COLOURS = {"stable": "tab:green", "guard": "tab:orange", "diverged": "tab:red"}
+
+
+def _kind(row: dict) -> str:
+    """A row's outcome as the plots colour it."""
+    return "stable" if row["outcome"] == "stable" else ("guard" if row["guard"] else "diverged")
+
+
 def _plot(rows: list[dict], file: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    colours = {"stable": "tab:green", "guard": "tab:orange", "diverged": "tab:red"}
     fig, axes = plt.subplots(1, len(SCHEMES), figsize=(4 * len(SCHEMES), 3.6), sharey=True)
     for ax, scheme in zip(axes, SCHEMES):  # every scheme's panel, so that maps of different studies compare
         for row in rows:
             if row["scheme"] != scheme or row["E"] != "":
                 continue
-            kind = "stable" if row["outcome"] == "stable" else ("guard" if row["guard"] else "diverged")
-            ax.scatter(row["density_ratio"], row["k"], s=140, c=colours[kind], edgecolors="k")
+            kind = _kind(row)
+            ax.scatter(row["density_ratio"], row["k"], s=140, c=COLOURS[kind], edgecolors="k")
             if kind != "stable":
                 ax.annotate(f"{float(row['reached_s']):.3g} s", (row["density_ratio"], row["k"]), fontsize=7,
                             xytext=(6, 6), textcoords="offset points")
@@ -254,7 +260,7 @@ def _plot(rows: list[dict], file: Path) -> None:
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("k (fluid steps per structure step)")
     handles = [axes[0].scatter([], [], c=colour, edgecolors="k", label={"guard": "stopped by a guard"}.get(kind, kind))
-               for kind, colour in colours.items()]
+               for kind, colour in COLOURS.items()]
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(file, dpi=120)
@@ -308,9 +314,8 @@ def _fluid_plot(rows: list[dict], file: Path) -> None:
     steps = ["courant"] + [f"{dt:g}" for dt in FLUID_FIXED_DT]
     for row in rows:
         y = steps.index("courant" if row["dt"] == "courant" else f"{float(row['dt']):g}")
-        kind = "stable" if row["outcome"] == "stable" else ("guard" if row["guard"] else "diverged")
-        colour = {"stable": "tab:green", "guard": "tab:orange", "diverged": "tab:red"}[kind]
-        ax.scatter(float(row["steepness"]), y, s=140, c=colour, edgecolors="k")
+        kind = _kind(row)
+        ax.scatter(float(row["steepness"]), y, s=140, c=COLOURS[kind], edgecolors="k")
         if kind != "stable":
             ax.annotate(f"{row['guard'] or 'diverged'} at {float(row['reached_s']):.3g} s",
                         (float(row["steepness"]), y), fontsize=7, xytext=(6, 6), textcoords="offset points")
@@ -325,8 +330,6 @@ def _fluid_plot(rows: list[dict], file: Path) -> None:
 def fluid_stability_study(output: Path | None, spacing: float | None = None, end: float | None = None,
                           scheduler: str | None = None, workers: int = 1) -> int:
     """The fluid rows of the map: the wave tank over steepness and time step (FLUID_* above)."""
-    from .wave_analysis import wave_from_case
-
     with open(FLUID_CASE, "rb") as f:
         case = tomllib.load(f)
     output = output or ROOT / "runs" / "study-stability-fluid"
