@@ -6,10 +6,15 @@ FOLDER/launcher.log, so a worker needs the repository at the same path and the s
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+import tomli_w
+
+from mpsfem_launch.run import INTERRUPTED, say
 
 
 def launch_command(case_file: Path, output: Path) -> list[str]:
@@ -40,3 +45,32 @@ def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def write_case(case: dict, folder: Path) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    case_file = folder / "case.toml"
+    case_file.write_bytes(tomli_w.dumps(case).encode())
+    return case_file
+
+
+def run_cases(study: str, todo: list[tuple[str, dict]], output: Path, scheduler: str | None, workers: int) -> int:
+    """Runs each (name, case) into OUTPUT/name/ (case.toml, run/, launcher.log, done.json with the exit code and the
+    wall time): one after the other, or as tasks of a dask cluster. INTERRUPTED when stopped from outside, and then a
+    run stopped on the way has no done.json, so that the next call runs it again."""
+    def finished(name: str, result: dict) -> bool:
+        if result["exit"] == INTERRUPTED:
+            return False
+        (output / name / "done.json").write_text(json.dumps(result) + "\n")
+        return True
+
+    commands = [(name, launch_command(write_case(case, output / name), output / name / "run")) for name, case in todo]
+    if scheduler or workers > 1:
+        tasks = [(command, output / name / "launcher.log") for name, command in commands]
+        done = [finished(name, result) for (name, _), result in zip(commands, run_all(tasks, scheduler, workers))]
+        return 0 if all(done) else INTERRUPTED
+    for name, command in commands:  # each kept as soon as it ends, so that a killed study loses one run at most
+        say(f"{study}: {name}")
+        if not finished(name, run_one(command, str(output / name / "launcher.log"))):
+            return INTERRUPTED
+    return 0

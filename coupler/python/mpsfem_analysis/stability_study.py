@@ -26,14 +26,12 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-import tomli_w
-
 from mpsfem_launch.run import INTERRUPTED, say
 from mpsfem_launch.scene import ROOT
 from mpsfem_protocol import SECONDS_PER_TICK
 
 from .coupling_metrics import Recording
-from .engine import launch_command, run_all, run_one
+from .engine import run_cases
 from .wave_analysis import wave_from_case
 from .wave_study import UNREADABLE, read_fluid
 
@@ -140,13 +138,6 @@ def variant_case(case: dict, v: Variant, spacing: float | None, end: float) -> d
     return out
 
 
-def _write_case(case: dict, folder: Path) -> Path:
-    folder.mkdir(parents=True, exist_ok=True)
-    case_file = folder / "case.toml"
-    case_file.write_bytes(tomli_w.dumps(case).encode())
-    return case_file
-
-
 def classify(exit_code: int, log_text: str, reached: float, end: float) -> tuple[str, str, str]:
     """(outcome, guard, detail) of a finished run from its exit code and its launcher's output."""
     if exit_code == 0 and reached >= end * (1 - 1e-9):
@@ -209,27 +200,6 @@ def _row(v: Variant, folder: Path, end: float, fluid_density: float) -> dict:
             "E": "" if v.E is None else v.E, "scheme": v.scheme, "k": v.k, "outcome": outcome, "guard": guard,
             "reached_s": f"{reached:.6g}", "passes": "" if math.isnan(passes) else f"{passes:.3g}",
             "wall_s": f"{summary['wall_s']:.1f}", "detail": detail}
-
-
-def _run(todo: list[tuple[str, dict]], output: Path, scheduler: str | None, workers: int) -> int:
-    """Runs each (name, case) into OUTPUT/name/: one after the other, each as the cluster runs it (a launcher process,
-    its output in launcher.log), or as tasks of a dask cluster. INTERRUPTED when stopped from outside."""
-    def finished(name: str, result: dict) -> bool:
-        if result["exit"] == INTERRUPTED:  # run again next time
-            return False
-        (output / name / "done.json").write_text(json.dumps(result) + "\n")
-        return True
-
-    commands = [(name, launch_command(_write_case(case, output / name), output / name / "run")) for name, case in todo]
-    if scheduler or workers > 1:
-        tasks = [(command, output / name / "launcher.log") for name, command in commands]
-        done = [finished(name, result) for (name, _), result in zip(commands, run_all(tasks, scheduler, workers))]
-        return 0 if all(done) else INTERRUPTED
-    for name, command in commands:  # each kept as soon as it ends, so that a killed study loses one run at most
-        say(f"study stability: {name}")
-        if not finished(name, run_one(command, str(output / name / "launcher.log"))):
-            return INTERRUPTED
-    return 0
 
 
 COLOURS = {"stable": "tab:green", "guard": "tab:orange", "diverged": "tab:red"}
@@ -295,7 +265,7 @@ def stability_study(output: Path | None, densities, ks, spacing: float | None = 
             if not (output / v.name / "done.json").exists()]
     l0 = spacing if spacing is not None else case["fluid"]["spacing"]
     say(f"study stability: {len(variants)} runs, {len(todo)} to run, l0 = {l0:g} m, to t = {end:g} s")
-    if _run(todo, output, scheduler, workers) == INTERRUPTED:
+    if run_cases("study stability", todo, output, scheduler, workers) == INTERRUPTED:
         say("study stability: interrupted; the same command runs the remaining ones")
         return INTERRUPTED
     fluid_density = float(case.get("fluid", {}).get("density", 1000.0))
@@ -341,7 +311,7 @@ def fluid_stability_study(output: Path | None, spacing: float | None = None, end
             if not (output / v.name / "done.json").exists()]
     say(f"study stability --grid fluid: {len(variants)} runs, {len(todo)} to run, l0 = {spacing:g} m, to t = {end:g} "
         f"s, L = {wavelength:.3f} m")
-    if _run(todo, output, scheduler, workers) == INTERRUPTED:
+    if run_cases("study stability", todo, output, scheduler, workers) == INTERRUPTED:
         say("study stability: interrupted; the same command runs the remaining ones")
         return INTERRUPTED
     rows = [_fluid_row(v, output / v.name, end, v.steepness * wavelength, spacing) for v in variants

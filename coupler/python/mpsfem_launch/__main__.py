@@ -15,6 +15,7 @@ from mpsfem_analysis.stability_study import DEFAULT_DENSITIES, SCHEMES, STIFFNES
 from mpsfem_analysis.stability_study import DEFAULT_END as STABILITY_END
 from mpsfem_analysis.stability_study import DEFAULT_K as STABILITY_K
 from mpsfem_analysis.study import DEFAULT_K, coupling_study
+from mpsfem_analysis.tradeoff_study import TARGETS, tradeoff_study
 from mpsfem_analysis.wave_study import DEFAULT_CASES, DEFAULT_DT, DEFAULT_GAUGE, DEFAULT_PAIR, wave_study
 
 from .bench import BENCHMARKS, run_benchmark
@@ -52,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="the largest difference allowed, relative to the field's largest recorded value "
                              "(default: fluid 0, bit for bit; structure 1e-9)")
     study = commands.add_parser("study", help="measure a speed-accuracy trade over several runs (resumable)")
-    study.add_argument("what", choices=["coupling", "waves", "stability"])
+    study.add_argument("what", choices=["coupling", "waves", "stability", "tradeoff"])
     study.add_argument("case", nargs="?", type=Path,
                        help="coupling: a coupled case (default: the demo); stability: one with a flexible body "
                             "(default: cases/elastic_gate.toml)")
@@ -74,12 +75,18 @@ def main(argv: list[str] | None = None) -> int:
                                                  f"{STABILITY_END:g})")
     study.add_argument("--gauge", default=DEFAULT_GAUGE, help="waves: level probe for height, phase and period")
     study.add_argument("--pair", default=",".join(DEFAULT_PAIR), help="waves: two level probes for the reflection")
+    study.add_argument("--targets", default=",".join(TARGETS),
+                       help="tradeoff: the cases whose speed-accuracy map to make, from " + ", ".join(TARGETS))
+    study.add_argument("--settings", help="tradeoff: only these settings (names as in its table; the reference always)")
+    study.add_argument("--reference-run", action="append", default=[], metavar="TARGET=FOLDER",
+                       help="tradeoff: adopt a run made earlier with the reference's setting, e.g. waves=runs/dx0.01")
     study.add_argument("--output", type=Path,
-                       help="study folder (default: runs/study-coupling-<case>, runs/study-waves or runs/study-stability)")
+                       help="study folder (default: runs/study-coupling-<case>, runs/study-waves, runs/study-stability "
+                            "or runs/study-tradeoff)")
     study.add_argument("--workers", type=int, default=1,
-                       help="coupling, stability: run the study's runs as tasks of a dask LocalCluster with this many "
+                       help="coupling, stability, tradeoff: run the study's runs as tasks of a dask LocalCluster with this many "
                             "workers")
-    study.add_argument("--scheduler", help="coupling, stability: the address of a running dask cluster to run them on "
+    study.add_argument("--scheduler", help="coupling, stability, tradeoff: the address of a running dask cluster to run them on "
                                            "instead")
     plot = commands.add_parser("plot", help="figures of a run: probe histories, peak pressures, snapshots, gauges")
     plot.add_argument("run", type=Path, help="a run's output folder (with fluid.h5 and case.toml)")
@@ -113,6 +120,19 @@ def main(argv: list[str] | None = None) -> int:
             parser.error("--pair: expected two level probes, e.g. gauge_3.0,gauge_4.0")
         return wave_study(cases, args.dt.split(","), args.end, args.output.resolve() if args.output else None,
                           args.gauge, pair)
+    if args.command == "study" and args.what == "tradeoff":
+        targets = args.targets.split(",")
+        if not set(targets) <= set(TARGETS):
+            parser.error(f"--targets: expected some of {', '.join(TARGETS)}, got {args.targets}")
+        references = {}
+        for item in args.reference_run:
+            label, _, folder = item.partition("=")
+            if label not in TARGETS or not folder:
+                parser.error(f"--reference-run: expected TARGET=FOLDER with TARGET from {', '.join(TARGETS)}, got {item}")
+            references[label] = Path(folder)
+        settings = args.settings.split(",") if args.settings else None
+        return tradeoff_study(args.output.resolve() if args.output else None, targets, references, args.scheduler,
+                              args.workers, settings, args.end)
     if args.command == "study" and args.what == "stability" and args.grid == "fluid":
         return fluid_stability_study(args.output.resolve() if args.output else None, args.spacing, args.end,
                                      args.scheduler, args.workers)

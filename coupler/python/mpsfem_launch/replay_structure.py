@@ -12,7 +12,6 @@ import subprocess
 from pathlib import Path
 
 import h5py
-import numpy as np
 
 from .recording import RecordingError, compare, describe, open_run, say, verdict
 
