@@ -17,7 +17,6 @@ well under a second, so the study and plot machinery can be tested on known answ
 from __future__ import annotations
 
 import argparse
-import math
 import signal
 import sys
 import tomllib

@@ -18,7 +18,7 @@ from test_faults import alive, check_recording, finish, wait_for_windows
 def test_ctrl_c_stops_every_process_and_keeps_the_outputs(tmp_path):
     output = tmp_path / "run"
     launcher = start(write_case(tmp_path / "case.toml", demo_case(time={"end": 600.0})), output)
-    pids = wait_for_windows(output)
+    wait_for_windows(output)
     launcher.send_signal(signal.SIGINT)
     report = finish(launcher, within=15)
     assert launcher.returncode == 130

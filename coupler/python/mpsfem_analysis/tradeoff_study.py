@@ -322,58 +322,69 @@ def tradeoff_study(output: Path | None, targets: list[str], reference_runs: dict
                    scheduler: str | None = None, workers: int = 1, only: list[str] | None = None,
                    end: float | None = None) -> int:
     """Runs and tabulates the targets' settings (only: those names and the reference; end: instead of each
-    target's own end, for a quick look or a test)."""
+    target's own end, for a quick look or a test). The targets' runs go together, so that a cluster stays busy."""
     output = output or ROOT / "runs" / "study-tradeoff"
-    threads = os.environ.get("OMP_NUM_THREADS", "")
-    results = {}
-    for label in targets:
-        target = TARGETS[label]
-        if only is not None:
-            unknown = set(only) - {s.name for s in target.settings}
-            if unknown and len(targets) == 1:
-                raise SystemExit(f"study tradeoff: --settings: {', '.join(sorted(unknown))} not among {label}'s "
-                                 + ", ".join(s.name for s in target.settings))
-            target = replace(target, settings=tuple(s for s in target.settings if s.reference or s.name in only))
-        if end is not None:
-            target = replace(target, end=end)
+    chosen = [_chosen(TARGETS[label], only, end, len(targets) == 1) for label in targets]
+    cases, todo = {}, []
+    for target in chosen:
         with open(target.case, "rb") as f:
             base = tomllib.load(f)
-        cases = {s: setting_case(base, s, target.end) for s in target.settings}
+        cases[target.label] = {s: setting_case(base, s, target.end) for s in target.settings}
         reference = next(s for s in target.settings if s.reference)
-        folder = output / label
-        adopted = (reference_runs or {}).get(label)
+        folder = output / target.label
+        adopted = (reference_runs or {}).get(target.label)
         if adopted is not None and not (folder / reference.name / "done.json").exists():
-            adopt_reference(adopted.resolve(), folder / reference.name, cases[reference], target.end)
-        todo = [(s.name, cases[s]) for s in target.settings if not (folder / s.name / "done.json").exists()]
-        say(f"study tradeoff {label}: {len(target.settings)} runs, {len(todo)} to run, to t = {target.end:g} s")
-        # The longest first, so that a cluster's workers finish together.
-        todo.sort(key=lambda item: -_expected_cost(item[1]))
-        if run_cases("study tradeoff", todo, folder, scheduler, workers) == INTERRUPTED:
-            say("study tradeoff: interrupted; the same command runs the remaining ones")
-            return INTERRUPTED
-        for name, _ in todo:
-            done = folder / name / "done.json"
-            summary = json.loads(done.read_text())
-            summary["threads"] = threads
-            done.write_text(json.dumps(summary) + "\n")
-        rows = [_row(target, s, cases[s], folder / s.name, folder / reference.name / "run") for s in target.settings]
-        measured = [r for r in rows if not r["reference"] and "error" in r and math.isfinite(r["wall_s"])]
-        for r, on_front in zip(measured, pareto([(r["wall_s"], r["error"]) for r in measured])):
-            r["pareto"] = on_front
-        best = recommend(measured)
-        _write_table(rows, output / f"tradeoff_{label}.csv")
-        _plot(target, rows, best, output / f"tradeoff_{label}.png")
-        for r in rows:
-            error = f"{r['error']:.3g} {target.unit}" if "error" in r else "-"
-            print(f"{label:6s} {r['name']:44s} {error:>10s}  wall {r['wall_s']:8.1f} s  {r['outcome'][:60]}")
-        results[label] = (target, rows, best)
+            adopt_reference(adopted.resolve(), folder / reference.name, cases[target.label][reference], target.end)
+        waiting = [(f"{target.label}/{s.name}", cases[target.label][s]) for s in target.settings
+                   if not (folder / s.name / "done.json").exists()]
+        say(f"study tradeoff {target.label}: {len(target.settings)} runs, {len(waiting)} to run, to t = "
+            f"{target.end:g} s")
+        todo += waiting
+    todo.sort(key=lambda item: -_expected_cost(item[1]))  # the longest first, so that the workers finish together
+    if run_cases("study tradeoff", todo, output, scheduler, workers) == INTERRUPTED:
+        say("study tradeoff: interrupted; the same command runs the remaining ones")
+        return INTERRUPTED
+    threads = os.environ.get("OMP_NUM_THREADS", "")
+    for name, _ in todo:
+        done = output / name / "done.json"
+        done.write_text(json.dumps({**json.loads(done.read_text()), "threads": threads}) + "\n")
+    results = {}
+    for target in chosen:
+        results[target.label] = _tabulate(target, cases[target.label], output)
     (output / "tradeoff.md").write_text(_recommendations(results) + "\n")
     say(f"study tradeoff: tables, plots and tradeoff.md in {output}")
     return 0
 
 
+def _chosen(target: Target, only: list[str] | None, end: float | None, alone: bool) -> Target:
+    if only is not None:
+        unknown = set(only) - {s.name for s in target.settings}
+        if unknown and alone:
+            raise SystemExit(f"study tradeoff: --settings: {', '.join(sorted(unknown))} not among {target.label}'s "
+                             + ", ".join(s.name for s in target.settings))
+        target = replace(target, settings=tuple(s for s in target.settings if s.reference or s.name in only))
+    return target if end is None else replace(target, end=end)
+
+
+def _tabulate(target: Target, cases: dict[Setting, dict], output: Path) -> tuple[Target, list[dict], dict]:
+    folder = output / target.label
+    reference = next(s for s in target.settings if s.reference)
+    rows = [_row(target, s, cases[s], folder / s.name, folder / reference.name / "run") for s in target.settings]
+    measured = [r for r in rows if not r["reference"] and "error" in r and math.isfinite(r["wall_s"])]
+    for r, on_front in zip(measured, pareto([(r["wall_s"], r["error"]) for r in measured])):
+        r["pareto"] = on_front
+    best = recommend(measured)
+    _write_table(rows, output / f"tradeoff_{target.label}.csv")
+    _plot(target, rows, best, output / f"tradeoff_{target.label}.png")
+    for r in rows:
+        error = f"{r['error']:.3g} {target.unit}" if "error" in r else "-"
+        print(f"{target.label:6s} {r['name']:44s} {error:>10s}  wall {r['wall_s']:8.1f} s  {r['outcome'][:60]}")
+    return target, rows, best
+
+
 def _expected_cost(case: dict) -> float:
-    """A rough relative cost of a run, to start the longest first: particles x steps ~ end / (l0^2 dt)."""
-    l0 = float(case["fluid"]["spacing"])
-    dt = float(case["time"]["dt"])
-    return float(case["time"]["end"]) / (l0**2 * dt)
+    """A rough relative cost of a run, to start the longest first: fluid particles x steps, times the passes of an
+    implicit coupling (about five per window on the gate)."""
+    area = sum((b["x"][1] - b["x"][0]) * (b["y"][1] - b["y"][0]) for b in case["water"]["blocks"])
+    passes = 5.0 if case.get("coupling", {}).get("scheme") == "implicit" else 1.0
+    return area / float(case["fluid"]["spacing"]) ** 2 * float(case["time"]["end"]) / float(case["time"]["dt"]) * passes
