@@ -90,3 +90,32 @@ def test_the_fluid_grid_sets_the_height_from_the_steepness_and_the_step_as_named
     assert breaking["fluid"]["adaptive_time_step"] is True and breaking["fluid"]["spacing"] == 0.03
     fixed = fluid_variant_case(case, FluidVariant(0.07, 8e-3), wavelength, 0.03, 4.0)
     assert fixed["fluid"]["adaptive_time_step"] is False and fixed["time"]["dt"] == 8e-3 and fixed["time"]["end"] == 4.0
+
+
+def test_the_clearance_rows_move_the_plate_and_its_probes_onto_and_into_the_still_water(tmp_path):
+    from mpsfem_analysis.stability_clearance import CLEARANCE_CASE, clearance_case, still_water_level
+
+    with open(CLEARANCE_CASE, "rb") as f:
+        case = tomllib.load(f)
+    level = still_water_level(case)
+    for clearance in (0.015, 0.0, -0.02):
+        moved = clearance_case(case, clearance, None)
+        (plate,) = [b for b in moved["bodies"] if b["flexible"]]
+        underside = plate["start"][1] - plate["thickness"] / 2
+        assert abs(underside - (level + clearance)) < 1e-12 and plate["end"][1] == plate["start"][1]
+        under = [p for p in moved["probes"] if p["type"] == "pressure"]
+        assert len(under) == 3 and all(abs(p["at"][1] - underside) < 1e-12 for p in under)
+        assert [p["x"] for p in moved["probes"] if p["type"] == "level"] == [1.0]  # the gauge stays
+
+
+def test_a_partly_submerged_plate_runs_and_is_tabulated(tmp_path):
+    command = [sys.executable, "-m", "mpsfem_launch", "study", "stability", "--grid", "clearance", "--end", "0.02",
+               "--output", str(tmp_path)]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600, env=dict(os.environ))
+    assert result.returncode == 0, result.stderr
+    with open(tmp_path / "clearance_map.csv") as f:
+        table = list(csv.DictReader(f))
+    assert [float(r["clearance_m"]) for r in table] == [0.015, 0.0, -0.01, -0.02]
+    for row in table:  # 0.02 s: two windows of the coupling, the plate already in the water for the last two
+        assert row["outcome"] == "stable", row
+        assert abs(float(row["reached_s"]) - 0.02) < 1e-9 and float(row["passes"]) >= 1.0

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from mpsfem_analysis.pack import PackError, pack
 from mpsfem_analysis.plot import plot_run
+from mpsfem_analysis.stability_clearance import clearance_stability_study
 from mpsfem_analysis.stability_study import DEFAULT_DENSITIES, SCHEMES, STIFFNESS_E, fluid_stability_study, stability_study
 from mpsfem_analysis.stability_study import DEFAULT_END as STABILITY_END
 from mpsfem_analysis.stability_study import DEFAULT_K as STABILITY_K
@@ -59,9 +60,9 @@ def main(argv: list[str] | None = None) -> int:
                             "(default: cases/elastic_gate.toml)")
     study.add_argument("--k", help="coupling, stability: substep counts, e.g. 1,5,20 (default: coupling "
                                    + ",".join(map(str, DEFAULT_K)) + "; stability " + ",".join(map(str, STABILITY_K)) + ")")
-    study.add_argument("--grid", choices=["coupling", "fluid"], default="coupling",
-                       help="stability: the coupling map on a flexible body, or the fluid's wave tank over steepness "
-                            "and time step")
+    study.add_argument("--grid", choices=["coupling", "fluid", "clearance"], default="coupling",
+                       help="stability: the coupling map on a flexible body, the fluid's wave tank over steepness "
+                            "and time step, or the default case's plate on and in the still water")
     study.add_argument("--densities", default=",".join(f"{d:g}" for d in DEFAULT_DENSITIES),
                        help="stability: the flexible body's densities [kg/m^3], comma-separated")
     study.add_argument("--stiffness", default=",".join(f"{e:g}" for e in STIFFNESS_E),
@@ -133,6 +134,9 @@ def main(argv: list[str] | None = None) -> int:
         settings = args.settings.split(",") if args.settings else None
         return tradeoff_study(args.output.resolve() if args.output else None, targets, references, args.scheduler,
                               args.workers, settings, args.end)
+    if args.command == "study" and args.what == "stability" and args.grid == "clearance":
+        return clearance_stability_study(args.output.resolve() if args.output else None, args.end, args.scheduler,
+                                         args.workers)
     if args.command == "study" and args.what == "stability" and args.grid == "fluid":
         return fluid_stability_study(args.output.resolve() if args.output else None, args.spacing, args.end,
                                      args.scheduler, args.workers)
