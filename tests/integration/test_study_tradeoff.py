@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 import tomli_w
 
-from mpsfem_analysis.tradeoff_study import (GATE, KNOBS, TARGETS, WAVES, adopt_reference, pareto, recommend,
-                                            setting_case, tip_rms)
+from mpsfem_analysis.tradeoff_study import (GATE, KNOBS, TARGETS, WAVES, adopt_reference, noise, pareto,
+                                            recommend, setting_case, tip_rms)
 
 END = 0.002  # s: 40 fluid steps of the gate, enough to couple and to load it
 
@@ -27,13 +27,25 @@ def test_the_front_keeps_the_points_no_other_beats_in_both_cost_and_error():
     assert pareto(points) == [True, True, False, True, False, False]
 
 
-def test_the_recommendations_are_the_cheapest_the_knee_and_the_least_error_of_the_front():
+def test_the_recommendations_are_the_cheapest_the_cheapest_within_the_scatter_and_the_least_error():
     rows = [{"name": n, "wall_s": c, "error": e, "pareto": p}
             for n, c, e, p in [("a", 10.0, 8.0, True), ("b", 20.0, 2.0, True), ("c", 100.0, 1.0, True),
                                ("d", 5.0, 50.0, False)]]
-    best = recommend(rows)
+    best = recommend(rows, 1.5)
     assert (best["fast"]["name"], best["balanced"]["name"], best["accurate"]["name"]) == ("a", "b", "c")
-    assert recommend([]) == {}
+    assert recommend(rows, math.nan)["balanced"]["name"] == "c"  # no scatter known: the least error
+    assert recommend(rows, 10.0)["balanced"]["name"] == "a"
+    assert recommend([], 1.0) == {}
+
+
+def test_the_scatter_is_the_spread_over_the_base_and_its_tolerance_only_variants():
+    errors = {"case": 1.8, "ppe_tolerance1e-06": 1.7, "coupling_tolerance0.001": 1.5, "coupling_tolerance1e-05": 1.9,
+              "dt0.0001": 0.2, "k2": 9.0}  # a step and k are knobs of their own: not in the scatter
+    assert noise(GATE, errors) == pytest.approx(0.4)
+    waves = {"spacing0.025": 14.0, "spacing0.025-ppe_tolerance0.0001": 11.0, "spacing0.025-ppe_tolerance1e-08": 13.0,
+             "spacing0.03": 50.0, "spacing0.025-dt0.002": 0.0}
+    assert noise(WAVES, waves) == pytest.approx(3.0)
+    assert math.isnan(noise(GATE, {"case": 1.0}))
 
 
 def test_the_tip_rms_is_the_distance_between_the_two_tips_over_the_reference_times():
@@ -96,7 +108,7 @@ def test_a_small_gate_study_measures_the_case_against_the_reference_and_keeps_it
         rows = list(csv.DictReader(f))
     assert [r["name"] for r in rows] == [GATE.settings[0].name, "case"]
     reference, case = rows
-    assert reference["outcome"] == "reference" and reference["error"] == ""
+    assert reference["outcome"] == "reference" and reference["error"] == "" and float(reference["peak_mm"]) > 0
     assert case["outcome"] == "reached the end" and case["pareto"] == "True"
     # 40 steps into the dam break the tip has barely moved; the two spacings differ, but by less than a millimetre.
     assert 0.0 < float(case["error"]) < 1.0

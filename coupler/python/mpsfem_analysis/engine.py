@@ -10,6 +10,7 @@ import json
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import tomli_w
@@ -30,9 +31,10 @@ def run_one(command: list[str], log: str) -> dict:
     return {"exit": code, "wall_s": time.monotonic() - started}
 
 
-def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers: int) -> list[dict]:
-    """Runs (command, log) tasks on the cluster and returns their results in the tasks' order."""
-    from dask.distributed import Client, LocalCluster
+def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers: int) -> Iterator[tuple[int, dict]]:
+    """Runs (command, log) tasks on the cluster; yields (task index, result) as each one ends, so that a caller keeps
+    every finished run even when the study is stopped before the last."""
+    from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                                   dashboard_address=None)
@@ -40,7 +42,9 @@ def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers:
     try:
         # pure=False: a run is not a function of its arguments alone (it writes files), never deduplicated.
         futures = [client.submit(run_one, command, str(log), pure=False) for command, log in tasks]
-        return client.gather(futures)
+        index = {future.key: k for k, future in enumerate(futures)}
+        for future, result in as_completed(futures, with_results=True):
+            yield index[future.key], result
     finally:
         client.close()
         if cluster is not None:
@@ -67,7 +71,7 @@ def run_cases(study: str, todo: list[tuple[str, dict]], output: Path, scheduler:
     commands = [(name, launch_command(write_case(case, output / name), output / name / "run")) for name, case in todo]
     if scheduler or workers > 1:
         tasks = [(command, output / name / "launcher.log") for name, command in commands]
-        done = [finished(name, result) for (name, _), result in zip(commands, run_all(tasks, scheduler, workers))]
+        done = [finished(commands[k][0], result) for k, result in run_all(tasks, scheduler, workers)]
         return 0 if all(done) else INTERRUPTED
     for name, command in commands:  # each kept as soon as it ends, so that a killed study loses one run at most
         say(f"{study}: {name}")

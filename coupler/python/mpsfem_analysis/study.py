@@ -62,8 +62,8 @@ def _run_on_cluster(case: dict, ks: list[int], output: Path, end: float | None, 
     tasks = [(launch_command(_write_variant(case, k, output / f"k{k}", end), output / f"k{k}" / "run"),
               output / f"k{k}" / "launcher.log") for k in todo]
     say(f"study: {len(todo)} runs on {'the cluster at ' + scheduler if scheduler else f'{workers} local workers'}")
-    for k, result in zip(todo, run_all(tasks, scheduler, workers)):
-        _finished({"k": k, **result}, output / f"k{k}")
+    for index, result in run_all(tasks, scheduler, workers):
+        _finished({"k": todo[index], **result}, output / f"k{todo[index]}")
     return [json.loads((output / f"k{k}" / "done.json").read_text()) for k in ks]
 
 

@@ -38,7 +38,7 @@ from mpsfem_launch.scene import ROOT
 
 from .compare_tip import tip_history
 from .engine import run_cases
-from .stability_study import classify
+from .stability_study import _fluid_reached, _reached_and_passes, classify
 from .wave_analysis import fit_harmonics, steady_window, wave_from_case
 from .wave_study import UNREADABLE, read_fluid
 
@@ -66,6 +66,7 @@ class Target:
     case: Path
     end: float
     unit: str  # of the error
+    base: str  # the setting the knobs are turned from
     settings: tuple[Setting, ...] = field(default_factory=tuple)
 
 
@@ -77,7 +78,7 @@ def S(*changes, reference=False) -> Setting:
 # knobs are turned at 0.025 m (a few minutes a run). A finer reference (0.01 m, 80 min a run here) did not fit: the
 # wave study measured the reference's own distance from 0.0075 m as 1.5 points of height and 6 degrees of phase
 # (docs/results/README.md, wave study), so errors below about 6% here are below what the reference itself resolves.
-WAVES = Target("waves", ROOT / "cases" / "wave_tank_dx0.015.toml", 9.6, "%", (
+WAVES = Target("waves", ROOT / "cases" / "wave_tank_dx0.015.toml", 9.6, "%", "spacing0.025", (
     S(reference=True),
     S(("spacing", 0.03)),
     S(("spacing", 0.025)),
@@ -89,7 +90,7 @@ WAVES = Target("waves", ROOT / "cases" / "wave_tank_dx0.015.toml", 9.6, "%", (
 ))
 
 # The gate's reference halves the spacing and tightens the coupling tenfold; the knobs are turned from the case.
-GATE = Target("gate", ROOT / "cases" / "elastic_gate.toml", 0.2, "mm", (
+GATE = Target("gate", ROOT / "cases" / "elastic_gate.toml", 0.2, "mm", "case", (
     S(("spacing", 0.00125), ("coupling_tolerance", 1e-5), reference=True),
     S(),
     S(("spacing", 0.005)),
@@ -232,13 +233,33 @@ def pareto(points: list[tuple[float, float]]) -> list[bool]:
     return [not any((c2 <= c and e2 <= e) and (c2 < c or e2 < e) for c2, e2 in points) for c, e in points]
 
 
-def recommend(rows: list[dict]) -> dict[str, dict]:
-    """fast, balanced and accurate from the front's rows (each with float 'wall_s' and 'error')."""
+TOLERANCES = {"ppe_tolerance", "coupling_tolerance"}
+
+
+def noise(target: Target, errors: dict[str, float]) -> float:
+    """The spread (largest minus smallest) of the errors of the base setting and of the settings that change only a
+    tolerance from it: what the runs' own scatter is, below which two settings' errors do not differ (NaN with
+    fewer than two of them measured)."""
+    named = [s for s in target.settings if s.name == target.base]
+    if not named:
+        return math.nan
+    base = dict(named[0].changes)
+    alike = [s.name for s in target.settings if not s.reference
+             and {k for k, v in s.changes if base.get(k) != v} <= TOLERANCES and set(base) <= dict(s.changes).keys()]
+    measured = [errors[name] for name in alike if name in errors]
+    return max(measured) - min(measured) if len(measured) >= 2 else math.nan
+
+
+def recommend(rows: list[dict], scatter: float) -> dict[str, dict]:
+    """fast, balanced and accurate from the front's rows (each with float 'wall_s' and 'error'): the cheapest, the
+    cheapest whose error is within the scatter of the least (the least error itself where the scatter is unknown),
+    and the least error."""
     front = [r for r in rows if r["pareto"]]
     if not front:
         return {}
-    return {"fast": min(front, key=lambda r: r["wall_s"]),
-            "balanced": min(front, key=lambda r: r["error"] * r["wall_s"]),
+    least = min(r["error"] for r in front)
+    within = [r for r in front if r["error"] <= least + (0.0 if math.isnan(scatter) else scatter)]
+    return {"fast": min(front, key=lambda r: r["wall_s"]), "balanced": min(within, key=lambda r: r["wall_s"]),
             "accurate": min(front, key=lambda r: r["error"])}
 
 
@@ -249,43 +270,62 @@ def _row(target: Target, setting: Setting, case: dict, folder: Path, reference: 
     for knob, key in KNOBS.items():
         value = _get(case, key)
         row[knob] = "" if value is None else value
-    figures = {} if setting.reference else ERRORS[target.label](case, folder / "run", reference, target.end)
+    figures = ERRORS[target.label](case, folder / "run", reference, target.end)
+    if setting.reference:  # its own figures (the gate's peak), not its zero distance from itself
+        figures = {k: v for k, v in figures.items() if k == "peak_mm"}
     row.update(figures)
     if setting.reference:
         row["outcome"] = "reference"
-    elif figures:
+    elif "error" in figures:
         row["outcome"] = "reached the end"
     else:
         log = folder / "launcher.log"
-        row["outcome"], _, detail = classify(summary.get("exit", 1), log.read_text(errors="replace")
-                                             if log.exists() else "", 0.0, target.end)
-        row["outcome"] = f"{row['outcome'].split(' at ')[0]}: {detail[:160]}" if detail else row["outcome"]
+        run = folder / "run"
+        reached = _reached_and_passes(run)[0] if (run / "interface.h5").exists() else _fluid_reached(run)
+        outcome, _, detail = classify(summary.get("exit", 1), log.read_text(errors="replace") if log.exists() else "",
+                                      reached, target.end)
+        detail = " ".join(detail.replace(f"{folder}/", "").split())[:300]
+        row["outcome"] = f"{outcome}: {detail}" if detail else outcome
     return row
 
 
-def _plot(target: Target, rows: list[dict], best: dict[str, dict], file: Path) -> None:
+def _plot(target: Target, rows: list[dict], best: dict[str, dict], scatter: float, file: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import LogFormatter
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    fig, ax = plt.subplots(figsize=(7.0, 4.6))
     measured = [r for r in rows if "error" in r and math.isfinite(r["wall_s"])]
     for r in measured:
-        ax.scatter(r["wall_s"], max(r["error"], 1e-3), s=50, c="tab:blue" if r["pareto"] else "0.6", edgecolors="k",
-                   zorder=3)
-        ax.annotate(r["name"], (r["wall_s"], max(r["error"], 1e-3)), fontsize=7, xytext=(5, 3),
-                    textcoords="offset points")
+        ax.scatter(r["wall_s"], r["error"], s=50, c="tab:blue" if r["pareto"] else "0.6", edgecolors="k", zorder=3)
+        ax.annotate(r["name"], (r["wall_s"], r["error"]), fontsize=7, xytext=(5, 3), textcoords="offset points")
     front = sorted((r for r in measured if r["pareto"]), key=lambda r: r["wall_s"])
-    ax.plot([r["wall_s"] for r in front], [max(r["error"], 1e-3) for r in front], "-", c="tab:blue", lw=1)
+    ax.plot([r["wall_s"] for r in front], [r["error"] for r in front], "-", c="tab:blue", lw=1)
+    if best and math.isfinite(scatter):
+        least = best["accurate"]["error"]
+        ax.axhspan(least, least + scatter, color="tab:blue", alpha=0.1, label="within the scatter of the least error")
+    labels: dict[str, list[str]] = {}
     for label, r in best.items():
-        ax.annotate(label, (r["wall_s"], max(r["error"], 1e-3)), fontsize=8, color="tab:red", xytext=(-10, -14),
-                    textcoords="offset points", weight="bold")
-    what = {"waves": "first harmonic at 3.5 m, |C1 - C1_ref| / |C1_ref| [%]",
+        labels.setdefault(r["name"], []).append(label)
+    for r in measured:
+        if r["name"] in labels:
+            ax.annotate(", ".join(labels[r["name"]]), (r["wall_s"], r["error"]), fontsize=8, color="tab:red",
+                        xytext=(-10, -14), textcoords="offset points", weight="bold")
+    reference = next((r for r in rows if r["reference"] and math.isfinite(r["wall_s"])), None)
+    if reference is not None:
+        ax.axvline(reference["wall_s"], color="k", ls="--", lw=1, label=f"the reference run ({reference['name']})")
+    what = {"waves": "first harmonic at 3.5 m: |C1 - C1_ref| / |C1_ref| [%]",
             "gate": "tip RMS against the reference [mm]"}[target.label]
     ax.set(xscale="log", yscale="log", xlabel="wall time of the run [s]", ylabel=what,
            title=f"{target.label}: error against wall time to {target.end:g} s (blue: Pareto front)")
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(LogFormatter(labelOnlyBase=False))
+        axis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 1)))
+    ax.tick_params(which="minor", labelsize=7)
     ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(file, dpi=120)
     plt.close(fig)
@@ -301,15 +341,20 @@ def _write_table(rows: list[dict], file: Path) -> None:
         writer.writerows({k: cell(r.get(k, "")) for k in COLUMNS} for r in rows)
 
 
-def _recommendations(results: dict[str, tuple[Target, list[dict], dict]]) -> str:
+def _recommendations(results: dict[str, tuple[Target, list[dict], dict, float]]) -> str:
     lines = ["# Recommended settings (`./mpsfem study tradeoff`)", "",
-             "From each case's Pareto front (the reference left out): fast = the cheapest point, accurate = the least "
-             "error, balanced = the least error x wall time.", ""]
-    for target, rows, best in results.values():
+             "From each case's Pareto front (the reference left out): fast = the cheapest point; balanced = the cheapest "
+             "point whose error is within the scatter of the least; accurate = the least error. The scatter is the "
+             "spread of the errors of the base setting and of its tolerance-only variants: errors closer than that "
+             "do not tell two settings apart.", ""]
+    for target, rows, best, scatter in results.values():
         reference = next((r for r in rows if r["reference"]), None)
-        ref_text = reference["name"] if reference else "none"
+        ref_text = "none" if reference is None else (
+            f"{reference['name']}, {reference['wall_s']:.0f} s" if math.isfinite(reference["wall_s"])
+            else f"{reference['name']}, adopted")
         lines += [f"## {target.label} (`{target.case.relative_to(ROOT)}`, to {target.end:g} s; reference {ref_text})",
-                  "", f"| choice | setting | error [{target.unit}] | wall s | threads |", "|---|---|---|---|---|"]
+                  "", f"Scatter: {scatter:.3g} {target.unit} (base setting {target.base}).", "",
+                  f"| choice | setting | error [{target.unit}] | wall s | threads |", "|---|---|---|---|---|"]
         for label in ("fast", "balanced", "accurate"):
             if label in best:
                 r = best[label]
@@ -366,20 +411,21 @@ def _chosen(target: Target, only: list[str] | None, end: float | None, alone: bo
     return target if end is None else replace(target, end=end)
 
 
-def _tabulate(target: Target, cases: dict[Setting, dict], output: Path) -> tuple[Target, list[dict], dict]:
+def _tabulate(target: Target, cases: dict[Setting, dict], output: Path) -> tuple[Target, list[dict], dict, float]:
     folder = output / target.label
     reference = next(s for s in target.settings if s.reference)
     rows = [_row(target, s, cases[s], folder / s.name, folder / reference.name / "run") for s in target.settings]
     measured = [r for r in rows if not r["reference"] and "error" in r and math.isfinite(r["wall_s"])]
     for r, on_front in zip(measured, pareto([(r["wall_s"], r["error"]) for r in measured])):
         r["pareto"] = on_front
-    best = recommend(measured)
+    scatter = noise(target, {r["name"]: r["error"] for r in measured})
+    best = recommend(measured, scatter)
     _write_table(rows, output / f"tradeoff_{target.label}.csv")
-    _plot(target, rows, best, output / f"tradeoff_{target.label}.png")
+    _plot(target, rows, best, scatter, output / f"tradeoff_{target.label}.png")
     for r in rows:
         error = f"{r['error']:.3g} {target.unit}" if "error" in r else "-"
         print(f"{target.label:6s} {r['name']:44s} {error:>10s}  wall {r['wall_s']:8.1f} s  {r['outcome'][:60]}")
-    return target, rows, best
+    return target, rows, best, scatter
 
 
 def _expected_cost(case: dict) -> float:
