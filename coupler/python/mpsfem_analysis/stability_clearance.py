@@ -65,17 +65,21 @@ def _plot(rows: list[dict], file: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(5.5, 2.6))
-    for row in rows:
+    fig, ax = plt.subplots(figsize=(6.5, 2.8))
+    for k, row in enumerate(rows):
         kind = _kind(row)
         x = 1e3 * float(row["clearance_m"])
         ax.scatter(x, 0, s=160, c=COLOURS[kind], edgecolors="k")
         label = f"{row['passes'] or '-'} passes" if kind == "stable" else \
-            f"{row['guard'] or 'diverged'} at {float(row['reached_s']):.3g} s"
-        ax.annotate(label, (x, 0), fontsize=7, xytext=(-20, 12), textcoords="offset points")
+            f"{row['guard'] or 'diverged'}\nat {float(row['reached_s']):.3g} s"
+        ax.annotate(label, (x, 0), fontsize=7, ha="center", xytext=(0, 14 if k % 2 == 0 else -26),
+                    textcoords="offset points")
+    xs = [1e3 * float(r["clearance_m"]) for r in rows]
+    ax.set_xlim(min(xs) - 5, max(xs) + 5)
+    ax.set_ylim(-1, 1)
     ax.set_yticks([])
     ax.set(xlabel="plate underside above the still water [mm]",
-           title="default case's flexible plate: green stable, orange a guard, red diverged")
+           title="the default case's plate: green stable, orange a guard, red diverged")
     ax.grid(True, axis="x", alpha=0.3)
     fig.tight_layout()
     fig.savefig(file, dpi=120)
