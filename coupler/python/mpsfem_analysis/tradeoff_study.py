@@ -27,6 +27,7 @@ import json
 import math
 import os
 import shutil
+import textwrap
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -343,10 +344,10 @@ def _write_table(rows: list[dict], file: Path) -> None:
 
 def _recommendations(results: dict[str, tuple[Target, list[dict], dict, float]]) -> str:
     lines = ["# Recommended settings (`./mpsfem study tradeoff`)", "",
-             "From each case's Pareto front (the reference left out): fast = the cheapest point; balanced = the cheapest "
-             "point whose error is within the scatter of the least; accurate = the least error. The scatter is the "
-             "spread of the errors of the base setting and of its tolerance-only variants: errors closer than that "
-             "do not tell two settings apart.", ""]
+             textwrap.fill("From each case's Pareto front (the reference left out): fast = the cheapest point; balanced "
+                           "= the cheapest point whose error is within the scatter of the least; accurate = the least "
+                           "error. The scatter is the spread of the errors of the base setting and of its "
+                           "tolerance-only variants: errors closer than that do not tell two settings apart.", 116), ""]
     for target, rows, best, scatter in results.values():
         reference = next((r for r in rows if r["reference"]), None)
         ref_text = "none" if reference is None else (
