@@ -295,7 +295,7 @@ def _plot(target: Target, rows: list[dict], best: dict[str, dict], scatter: floa
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import LogFormatter
+    from matplotlib.ticker import FuncFormatter
 
     fig, ax = plt.subplots(figsize=(7.0, 4.6))
     measured = [r for r in rows if "error" in r and math.isfinite(r["wall_s"])]
@@ -321,9 +321,10 @@ def _plot(target: Target, rows: list[dict], best: dict[str, dict], scatter: floa
             "gate": "tip RMS against the reference [mm]"}[target.label]
     ax.set(xscale="log", yscale="log", xlabel="wall time of the run [s]", ylabel=what,
            title=f"{target.label}: error against wall time to {target.end:g} s (blue: Pareto front)")
+    plain = FuncFormatter(lambda value, _: f"{value:g}")
     for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_formatter(LogFormatter(labelOnlyBase=False))
-        axis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 1)))
+        axis.set_major_formatter(plain)
+        axis.set_minor_formatter(plain)
     ax.tick_params(which="minor", labelsize=7)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="best")
