@@ -5,13 +5,13 @@
 
 namespace mpsfem::fluid {
 
-int lattice_count(double length, double spacing) {
-  return std::max(1, static_cast<int>(std::lround(length / spacing)));
-}
-
 namespace {
 
 constexpr int kSolidLayers = 3;  // one wall layer and two dummy layers
+
+int lattice_count(double length, double spacing) {
+  return std::max(1, static_cast<int>(std::lround(length / spacing)));
+}
 
 Kind solid_kind(int depth) { return depth == 0 ? Kind::Wall : Kind::Dummy; }
 

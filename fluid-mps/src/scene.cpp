@@ -1,9 +1,5 @@
 #include "mpsfem/fluid/scene.hpp"
 
-#include "mpsfem/fluid/particle_generation.hpp"
-
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -154,12 +150,6 @@ void read_body(Section body, Scene& scene) {
   b.plate.thickness = body.number("thickness", Bounds::positive());
   if ((b.plate.end - b.plate.start).norm() < scene.fluid.spacing)
     body.fail("end", "the plate must be at least one particle spacing long");
-  // One layer has no inside: each face's wall particles are the other face's too, and the water on one side feels the
-  // water on the other through them (measured on the elastic gate: docs/results, the speed-accuracy map).
-  if (lattice_count(b.plate.thickness, scene.fluid.spacing) < 2)
-    body.fail("thickness", fmt::format("= {:g} m is one particle layer at [fluid] spacing = {:g} m: a body needs at "
-                                       "least two (a spacing of at most {:.4g} m)",
-                                       b.plate.thickness, scene.fluid.spacing, b.plate.thickness / 1.5));
   body.skip("material");
   body.skip("beam");
   scene.bodies.push_back(b);

@@ -55,19 +55,3 @@ def test_an_external_structure_keeps_its_sub_tables(tmp_path):
     case = demo_case(structure={"solver": "external", "command": ["python3", "solver.py"], "options": {"any": 1}})
     scene = load_scene(write_case(tmp_path / "external.toml", case), tmp_path / "run")
     assert scene.structure == ["python3", "solver.py"] and scene.structure_solver is None
-
-
-def test_a_body_one_particle_layer_thick_is_refused_with_the_spacing_that_resolves_it(tmp_path):
-    """At l0 = 0.004 m the elastic gate (0.005 m thick) would be one layer of wall particles, which water passes
-    through: the fluid stops before the first step and says which spacing gives two layers."""
-    import tomllib
-
-    from mpsfem_launch.scene import ROOT
-
-    with open(ROOT / "cases" / "elastic_gate.toml", "rb") as f:
-        case = tomllib.load(f)
-    case["fluid"]["spacing"] = 0.004
-    file, result = run_with(tmp_path, case)
-    assert result.returncode != 0
-    assert ("bodies[0].thickness: = 0.005 m is one particle layer at [fluid] spacing = 0.004 m: a body needs at least "
-            "two (a spacing of at most 0.003333 m)") in result.stderr, result.stderr

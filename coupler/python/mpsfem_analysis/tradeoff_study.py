@@ -94,7 +94,7 @@ WAVES = Target("waves", ROOT / "cases" / "wave_tank_dx0.015.toml", 9.6, "%", "sp
 GATE = Target("gate", ROOT / "cases" / "elastic_gate.toml", 0.2, "mm", "case", (
     S(("spacing", 0.00125), ("coupling_tolerance", 1e-5), reference=True),
     S(),
-    S(("spacing", 0.003)),  # coarser than 0.0033 m the 0.005 m gate would be one particle layer (refused)
+    S(("spacing", 0.003)),  # coarser than 0.0033 m the 0.005 m gate is one particle layer, which water passes
     S(("spacing", 0.002)),
     S(("k", 2)),
     S(("k", 20)),

@@ -30,9 +30,6 @@ void add_water_block(Particles& particles, const Rectangle& block, double spacin
 void add_tank_walls(Particles& particles, double width, double height, double spacing,
                     double bottom_extension_left = 0.0);
 
-// How many lattice rows of about `spacing` fill `length` (at least one): the layers across a plate.
-int lattice_count(double length, double spacing);
-
 // Wall particles on the plate's surface (sides and ends), dummies inside (at most two
 // layers deep). The lattice is stretched slightly so the plate's ends and faces are exact.
 void add_plate(Particles& particles, const Plate& plate, double spacing, int body);
