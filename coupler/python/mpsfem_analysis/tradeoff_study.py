@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mpsfem_launch.overrides import apply_override
 from mpsfem_launch.run import INTERRUPTED, say
 from mpsfem_launch.scene import ROOT
 
@@ -119,20 +120,12 @@ def _get(case: dict, key: str):
     return node
 
 
-def _set(case: dict, key: str, value) -> None:
-    *path, last = key.split(".")
-    node = case
-    for part in path:
-        node = node.setdefault(part, {})
-    node[last] = value
-
-
 def setting_case(base: dict, setting: Setting, end: float) -> dict:
     case = json.loads(json.dumps(base))  # deep copy
     case["time"]["end"] = end
     case["fluid"]["output_every"] = 10**9  # the error needs the records only
     for knob, value in setting.changes:
-        _set(case, KNOBS[knob], value)
+        apply_override(case, f"{KNOBS[knob]}={json.dumps(value)}")  # as `--set` does (json's true, 1e-05 are TOML)
     return case
 
 
