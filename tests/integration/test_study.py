@@ -62,3 +62,16 @@ def test_the_same_study_on_a_local_dask_cluster_gives_the_same_table(tmp_path):
     table = table_without_wall_times(tmp_path / "cluster")
     assert len(table) == 2 and table == table_without_wall_times(tmp_path / "serial")
     assert all((tmp_path / "cluster" / f"k{k}" / "launcher.log").exists() for k in (1, 5))
+
+
+def test_runs_side_by_side_get_their_share_of_the_cores(tmp_path):
+    from mpsfem_analysis.engine import run_one, threads_per_run
+
+    cores = os.cpu_count() or 1
+    assert threads_per_run(None, 2, {}) == max(1, cores // 2)
+    assert threads_per_run(None, 4 * cores, {}) == 1
+    assert threads_per_run(None, 2, {"OMP_NUM_THREADS": "3"}) is None  # the caller's choice stands
+    assert threads_per_run("tcp://scheduler:8786", 2, {}) is None       # another machine's cores
+    log = tmp_path / "run.log"
+    echo = [sys.executable, "-c", "import os; print(os.environ['OMP_NUM_THREADS'])"]
+    assert run_one(echo, str(log), 1)["exit"] == 0 and log.read_text().strip() == "1"

@@ -109,3 +109,20 @@ def test_bench_on_the_mps_fluid_resumes_each_setting_at_its_own_step(tmp_path):
 def test_bench_without_a_study_says_so(tmp_path):
     done = bench(tmp_path / "nothing")
     assert done.returncode == 2 and "no study runs" in done.stderr
+
+
+def test_kept_states_alone_are_benchmarked_with_the_study_cases_and_settings(tmp_path):
+    import h5py
+    from mpsfem_analysis.wave_cost import _kept_states_only
+
+    snapshot = tmp_path / "states" / "wave_tank_dx0.01" / "snapshots" / "step_055000.h5"
+    snapshot.parent.mkdir(parents=True)
+    with h5py.File(snapshot, "w") as f:
+        f.attrs["time"] = 11.0
+        for name in ("position", "velocity", "pressure", "kind", "id"):
+            f[name] = [0.0]
+    runs, settings = _kept_states_only(tmp_path)
+    assert list(runs) == ["wave_tank_dx0.01"]
+    assert runs["wave_tank_dx0.01"][0][2]["fluid"]["spacing"] == 0.01  # the case file's scene
+    assert settings == [("dt0.0002", False, 2e-4), ("adaptive0.001", True, 1e-3)]
+    assert _kept_states_only(tmp_path / "empty") == ({}, settings)

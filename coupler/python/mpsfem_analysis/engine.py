@@ -7,6 +7,7 @@ FOLDER/launcher.log, so a worker needs the repository at the same path and the s
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import time
@@ -22,13 +23,25 @@ def launch_command(case_file: Path, output: Path) -> list[str]:
     return [sys.executable, "-m", "mpsfem_launch", "run", str(case_file), "--output", str(output)]
 
 
-def run_one(command: list[str], log: str) -> dict:
-    """One task: runs `command`, its output into `log`; the exit code and the wall time."""
+def run_one(command: list[str], log: str, threads: int | None = None) -> dict:
+    """One task: runs `command`, its output into `log`, with `threads` OpenMP threads (None: as the environment says);
+    the exit code and the wall time."""
     started = time.monotonic()
     Path(log).parent.mkdir(parents=True, exist_ok=True)
+    environment = {**os.environ, "OMP_NUM_THREADS": str(threads)} if threads else None
     with open(log, "w") as out:
-        code = subprocess.run(command, stdout=out, stderr=subprocess.STDOUT).returncode
+        code = subprocess.run(command, stdout=out, stderr=subprocess.STDOUT, env=environment).returncode
     return {"exit": code, "wall_s": time.monotonic() - started}
+
+
+def threads_per_run(scheduler: str | None, workers: int, environment) -> int | None:
+    """OpenMP threads for each run of a local cluster: its share of this machine's cores, unless the environment sets
+    OMP_NUM_THREADS (None: leave it). Threads whose waits spin (the launcher's default) slow each other down when
+    there are more of them than cores: two coupled runs of 2 threads on 2 cores took 108 s each, against 12.5 s
+    alone (docs/notes/2026-12-25-openmp-wait-policy.md). A remote cluster's machines are not this one's."""
+    if scheduler or "OMP_NUM_THREADS" in environment:
+        return None
+    return max(1, (os.cpu_count() or 1) // workers)
 
 
 def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers: int) -> Iterator[tuple[int, dict]]:
@@ -39,9 +52,10 @@ def run_all(tasks: list[tuple[list[str], Path]], scheduler: str | None, workers:
     cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                                   dashboard_address=None)
     client = Client(scheduler) if scheduler else Client(cluster)
+    threads = threads_per_run(scheduler, workers, os.environ)
     try:
         # pure=False: a run is not a function of its arguments alone (it writes files), never deduplicated.
-        futures = [client.submit(run_one, command, str(log), pure=False) for command, log in tasks]
+        futures = [client.submit(run_one, command, str(log), threads, pure=False) for command, log in tasks]
         index = {future.key: k for k, future in enumerate(futures)}
         for future, result in as_completed(futures, with_results=True):
             yield index[future.key], result

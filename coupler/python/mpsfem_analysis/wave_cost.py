@@ -38,7 +38,7 @@ from mpsfem_launch.scene import ROOT
 from mpsfem_protocol import SECONDS_PER_TICK
 
 from .pack import STATES
-from .wave_study import COST_FILE, UNREADABLE, read_fluid, setting_variant
+from .wave_study import COST_FILE, DEFAULT_CASES, DEFAULT_DT, UNREADABLE, parse_dt, read_fluid, setting_variant
 
 def _study_runs(study: Path) -> dict[str, list[tuple[Path, dict, dict]]]:
     """The study's runs by case: (folder, done.json, case variant) for every folder with both."""
@@ -185,12 +185,28 @@ def _write_csv(rows: list[dict], file: Path) -> None:
                              f"{r['ppe_iterations']:.2f}", today])
 
 
+def _kept_states_only(study: Path) -> tuple[dict[str, list[tuple[Path, dict, dict]]], list[tuple[str, bool, float]]]:
+    """Where the study has no runs left but kept states of its default cases: those cases as the case files say,
+    with the study's default time-step settings (so the benchmark needs no study to be run first)."""
+    runs = {}
+    for case_file in DEFAULT_CASES:
+        name = Path(case_file).stem
+        if complete_snapshots(study / STATES / name):
+            with open(ROOT / case_file, "rb") as f:
+                runs[name] = [(ROOT / case_file, {}, tomllib.load(f))]
+    # The default settings name their steps ("2e-4", "adaptive:0.001"): no case's own dt is needed to read them.
+    return runs, [parse_dt(s, math.nan) for s in DEFAULT_DT]
+
+
 def wave_cost(study: Path, at: float, span: float, threads: list[int], csv_file: Path | None = None) -> int:
     runs = _study_runs(study)
-    if not runs:
-        say(f"bench waves: {study}: no study runs there (folders with done.json and case.toml)")
-        return 2
     settings = _settings(runs)
+    if not runs:
+        runs, settings = _kept_states_only(study)
+    if not runs:
+        say(f"bench waves: {study}: no study runs there (folders with done.json and case.toml) and no kept states of "
+            f"its cases ({STATES}/<case>/snapshots)")
+        return 2
     rows = []
     for case_name, case_runs in runs.items():
         kept = study / STATES / case_name

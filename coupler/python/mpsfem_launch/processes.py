@@ -4,7 +4,6 @@ and stopped together."""
 from __future__ import annotations
 
 import ctypes
-import os
 import resource
 import signal
 import subprocess
@@ -19,14 +18,6 @@ _PR_SET_PDEATHSIG = 1
 def _die_with_parent() -> None:
     # A child must not outlive the launcher, even if the launcher is killed outright.
     ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-
-
-def solver_environment() -> dict[str, str]:
-    """The environment of a participant. OpenMP threads that spin while they wait for each other cost
-    dearly when the cores are shared (the coupler, the other solver, anything else running): a 3,000-particle
-    dam break took 38 s with the default wait policy and 2.0 s with `passive` on this 2-core machine, so
-    passive is the default unless the caller chose a policy."""
-    return {**os.environ, "OMP_WAIT_POLICY": os.environ.get("OMP_WAIT_POLICY", "passive")}
 
 
 class Process:
@@ -56,7 +47,6 @@ class Process:
             bufsize=1,
             start_new_session=True,
             preexec_fn=_die_with_parent,
-            env=solver_environment(),
         )
         self._on_progress = on_progress
         self._reader = threading.Thread(target=self._read, daemon=True)
