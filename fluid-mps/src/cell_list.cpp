@@ -64,20 +64,18 @@ void NeighbourList::build(const std::vector<Vec2>& positions, const CellList& ce
   const int reach = static_cast<int>(std::ceil((far_radius + skin) / cells.cell_size() - 1e-9));
   const double far2 = (far_radius + skin) * (far_radius + skin), near_outer = near_radius + skin,
                far_inner = near_radius - skin;
-  offset_.assign(n + 1, 0);
-  near_end_.assign(n, 0);
-  thread_of_.resize(n);
-  scratch_start_.resize(n);
-  scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  rows_.resize(n);
+  storage_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 
   // Cell by cell, the candidates of a cell's members are gathered once (coordinates side by side, in index order)
-  // and shared by all its members; each thread appends the rows it finds to its own scratch. Half the candidates of
+  // and shared by all its members; each thread appends the rows it finds to its own storage. Half the candidates of
   // a block lie beyond the radius, so a branch per candidate is mispredicted half the time: the distances are
   // computed for all of them first and the rows filled by stores that advance a count by the test's outcome
   // (27% less CPU than a branch per candidate and run, 80k particles of a wave tank).
 #pragma omp parallel
   {
-    Scratch& mine = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    const int thread = omp_get_thread_num();
+    Storage& mine = storage_[static_cast<std::size_t>(thread)];
     mine.index.clear();
     mine.distance.clear();
     std::vector<int> candidates, within;
@@ -107,9 +105,7 @@ void NeighbourList::build(const std::vector<Vec2>& positions, const CellList& ce
           within[found] = k;
           found += (r[k] < far2) & (candidates[k] != i);
         }
-        thread_of_[i] = omp_get_thread_num();
         const std::size_t start = mine.index.size();
-        scratch_start_[i] = static_cast<int>(start);
         mine.index.resize(start + 2 * static_cast<std::size_t>(found));
         mine.distance.resize(start + 2 * static_cast<std::size_t>(found));
         int* row_index = mine.index.data() + start;
@@ -132,21 +128,10 @@ void NeighbourList::build(const std::vector<Vec2>& positions, const CellList& ce
         }
         mine.index.resize(start + static_cast<std::size_t>(count));
         mine.distance.resize(start + static_cast<std::size_t>(count));
-        near_end_[i] = near;  // the near count, for now
-        offset_[i + 1] = count;
+        const int begin = static_cast<int>(start);
+        rows_[i] = {thread, begin, begin + near, begin + count};
       }
     }
-  }
-  for (int i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
-  index_.resize(offset_[n]);
-  distance_.resize(offset_[n]);
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    const Scratch& from = scratch_[static_cast<std::size_t>(thread_of_[i])];
-    const int count = offset_[i + 1] - offset_[i];
-    std::copy_n(from.index.begin() + scratch_start_[i], count, index_.begin() + offset_[i]);
-    std::copy_n(from.distance.begin() + scratch_start_[i], count, distance_.begin() + offset_[i]);
-    near_end_[i] += offset_[i];
   }
 }
 
@@ -165,16 +150,23 @@ void NeighbourList::refresh(const std::vector<Vec2>& positions) {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     const Vec2 ri = positions[i];
-    for (int k = offset_[i]; k < offset_[i + 1]; ++k) distance_[k] = std::sqrt((positions[index_[k]] - ri).squaredNorm());
+    const Row& row = rows_[i];
+    const int* index = storage_[row.thread].index.data();
+    double* distance = storage_[row.thread].distance.data();
+    for (int k = row.begin; k < row.end; ++k) distance[k] = std::sqrt((positions[index[k]] - ri).squaredNorm());
   }
 }
 
+std::size_t NeighbourList::pairs() const {
+  std::size_t total = 0;
+  for (const Row& row : rows_) total += static_cast<std::size_t>(row.end - row.begin);
+  return total;
+}
+
 std::size_t NeighbourList::bytes() const {
-  std::size_t scratch_bytes = 0;
-  for (const Scratch& s : scratch_) scratch_bytes += s.index.capacity() * sizeof(int) + s.distance.capacity() * sizeof(double);
-  return built_at_.capacity() * sizeof(Vec2) + offset_.capacity() * sizeof(int) + near_end_.capacity() * sizeof(int) + index_.capacity() * sizeof(int) +
-         distance_.capacity() * sizeof(double) + thread_of_.capacity() * sizeof(int) +
-         scratch_start_.capacity() * sizeof(int) + scratch_bytes;
+  std::size_t storage_bytes = 0;
+  for (const Storage& s : storage_) storage_bytes += s.index.capacity() * sizeof(int) + s.distance.capacity() * sizeof(double);
+  return built_at_.capacity() * sizeof(Vec2) + rows_.capacity() * sizeof(Row) + storage_bytes;
 }
 
 }  // namespace mpsfem::fluid

@@ -43,12 +43,13 @@ class CellList {
   std::vector<int> sorted_;
 };
 
-// For particle i, neighbours offset[i] .. near_end[i] (the near run: within the near radius) and near_end[i] ..
-// offset[i+1] (the far run: from the near radius to the far radius), each run in increasing neighbour index, so
-// that a model with a short radius scans only the near run and one that needs the neighbours in index order (the
-// matrix assembly) merges the two instead of sorting. With a skin s the near run holds the pairs within near + s and
-// the far run those from near - s to far + s: a pair near the near radius is in both, and each visit takes it from
-// the run its present distance puts it in.
+// For particle i, a row of neighbours in two runs: the near run (within the near radius) and then the far run (from
+// the near radius to the far radius), each in increasing neighbour index, so that a model with a short radius scans
+// only the near run and one that needs the neighbours in index order (the matrix assembly) merges the two instead of
+// sorting. With a skin s the near run holds the pairs within near + s and the far run those from near - s to
+// far + s: a pair near the near radius is in both, and each visit takes it from the run its present distance puts
+// it in. A row stays in the storage of the thread that found it (one buffer per thread, kept between builds for
+// its capacity): copying the rows into one array took a second copy of the list's memory and its time.
 class NeighbourList {
  public:
   // The pairs within near_radius + skin and far_radius + skin (the cells at least (far_radius + skin) / 2 wide).
@@ -65,49 +66,53 @@ class NeighbourList {
   // no sum.
   template <class Fn>
   void for_each(int i, double re, Fn&& fn) const {
-    const int begin = offset_[i], near_end = near_end_[i], end = offset_[i + 1];
+    const Row row = rows_[i];  // a copy: fn may write through pointers the compiler cannot tell from it
+    const int* index = storage_[row.thread].index.data();
+    const double* distance = storage_[row.thread].distance.data();
     if (re <= near_radius_) {
-      for (int k = begin; k < near_end; ++k)
-        if (distance_[k] < re) fn(index_[k], distance_[k]);
+      for (int k = row.begin; k < row.near_end; ++k)
+        if (distance[k] < re) fn(index[k], distance[k]);
       return;
     }
-    for (int k = begin; k < near_end; ++k)
-      if (distance_[k] < near_radius_) fn(index_[k], distance_[k]);
-    for (int k = near_end; k < end; ++k)
-      if (distance_[k] >= near_radius_ && distance_[k] < re) fn(index_[k], distance_[k]);
+    for (int k = row.begin; k < row.near_end; ++k)
+      if (distance[k] < near_radius_) fn(index[k], distance[k]);
+    for (int k = row.near_end; k < row.end; ++k)
+      if (distance[k] >= near_radius_ && distance[k] < re) fn(index[k], distance[k]);
   }
 
   // fn(j, r) for each neighbour j != i with r < re, in increasing j: the near and far runs merged.
   template <class Fn>
   void for_each_in_index_order(int i, double re, Fn&& fn) const {
     if (re <= near_radius_) return for_each(i, re, fn);
-    int a = offset_[i], b = near_end_[i];
-    const int a_end = near_end_[i], b_end = offset_[i + 1];
+    const Row row = rows_[i];  // a copy: fn may write through pointers the compiler cannot tell from it
+    const int* index = storage_[row.thread].index.data();
+    const double* distance = storage_[row.thread].distance.data();
+    int a = row.begin, b = row.near_end;
+    const int a_end = row.near_end, b_end = row.end;
     while (a < a_end || b < b_end) {
-      const bool from_near = b == b_end || (a < a_end && index_[a] < index_[b]);
+      const bool from_near = b == b_end || (a < a_end && index[a] < index[b]);
       const int k = from_near ? a++ : b++;
-      const double r = distance_[k];
-      if (from_near ? r < near_radius_ : r >= near_radius_ && r < re) fn(index_[k], r);
+      const double r = distance[k];
+      if (from_near ? r < near_radius_ : r >= near_radius_ && r < re) fn(index[k], r);
     }
   }
 
-  std::size_t pairs() const { return index_.size(); }
+  std::size_t pairs() const;
   std::size_t bytes() const;
 
  private:
-  double near_radius_ = 0.0, skin_ = 0.0;
-  std::vector<Vec2> built_at_;
-  std::vector<int> offset_;
-  std::vector<int> near_end_;
-  std::vector<int> index_;
-  std::vector<double> distance_;
-  // Per thread, the rows it found (kept between builds for their capacity): one pass finds them, a copy places them.
-  struct Scratch {
+  // Particle i's row: storage_[thread] entries begin .. near_end (the near run) and near_end .. end (the far run).
+  struct Row {
+    int thread, begin, near_end, end;
+  };
+  struct Storage {
     std::vector<int> index;
     std::vector<double> distance;
   };
-  std::vector<Scratch> scratch_;
-  std::vector<int> thread_of_, scratch_start_;
+  double near_radius_ = 0.0, skin_ = 0.0;
+  std::vector<Vec2> built_at_;
+  std::vector<Row> rows_;
+  std::vector<Storage> storage_;
 };
 
 }  // namespace mpsfem::fluid
