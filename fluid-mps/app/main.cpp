@@ -12,11 +12,15 @@
 #include "mpsfem/case_file.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string_view>
+
+#include <malloc.h>
+#include <sys/resource.h>
 
 namespace fs = std::filesystem;
 using namespace mpsfem::fluid;
@@ -62,6 +66,12 @@ int run_alone(const fs::path& case_path, const fs::path& output, bool resume) {
   }
   out.finish(sim);
   progress(true);
+  // The process's peak resident memory, for `./mpsfem bench waves` (issue 30 asks for at most 2 KB per particle).
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double peak_bytes = 1024.0 * static_cast<double>(usage.ru_maxrss);
+  std::fprintf(stderr, "mpsfem-fluid: peak memory %.1f MB, %.0f bytes per particle (%zu particles)\n", peak_bytes / 1e6,
+               peak_bytes / static_cast<double>(std::max<std::size_t>(1, sim.particles().size())), sim.particles().size());
   return 0;
 }
 
@@ -110,6 +120,11 @@ int wave_theory(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Blocks of 4 MB and more (the neighbour list, the pressure matrix, hypre's levels) come from mmap and go back to
+  // the system when freed. glibc's default raises that threshold to the size of each large block freed, up to
+  // 32 MB, after which such blocks come from the threads' heaps, which are not given back: a fixed-step wave tank
+  // at l0 = 0.01 m peaked at 396 MB instead of 196 MB (docs/notes/2026-12-25-neighbour-list-memory.md).
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
   if (argc > 1 && std::string_view(argv[1]) == "wave-theory") return wave_theory(argc - 1, argv + 1);
   CLI::App app{"MPS fluid solver: a fluid-only scene (fluid-mps/CASE.md) to [time] end, or, with --endpoint, "
                "the fluid participant of a coupled run (protocol/SPEC.md)"};

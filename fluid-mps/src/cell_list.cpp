@@ -32,7 +32,7 @@ void CellList::build(const std::vector<Vec2>& positions, double cell_size) {
   std::vector<int> cell(positions.size());
   start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
   for (int i = 0; i < n; ++i) {
-    cell[i] = cell_y(positions[i]) * nx_ + cell_x(positions[i]);
+    cell[i] = cell_of(positions[i]);
     ++start_[cell[i] + 1];
   }
   for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
@@ -55,6 +55,26 @@ void CellList::block_members(int c, int reach, std::vector<int>& out) const {
     if (*k < *(k - 1)) std::rotate(std::upper_bound(out.begin(), k, *k), k, k + 1);
 }
 
+namespace {
+
+// Empties a thread's storage for a new build, with room for 10% more than it held: a thread's share (a contiguous
+// range of particles) changes little from one build to the next, and growing by doubling instead left up to twice
+// the memory the list needs (a wave tank's peak memory grew with the number of builds).
+template <class Storage>
+void fit_capacity(Storage& s) {
+  const std::size_t wanted = s.index.size() + s.index.size() / 10;
+  if (s.index.capacity() > wanted + wanted / 4) {
+    decltype(s.index)().swap(s.index);
+    decltype(s.distance)().swap(s.distance);
+  }
+  s.index.clear();
+  s.distance.clear();
+  s.index.reserve(wanted);
+  s.distance.reserve(wanted);
+}
+
+}  // namespace
+
 void NeighbourList::build(const std::vector<Vec2>& positions, const CellList& cells, double near_radius,
                           double far_radius, double skin) {
   near_radius_ = near_radius;
@@ -67,70 +87,74 @@ void NeighbourList::build(const std::vector<Vec2>& positions, const CellList& ce
   rows_.resize(n);
   storage_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 
-  // Cell by cell, the candidates of a cell's members are gathered once (coordinates side by side, in index order)
-  // and shared by all its members; each thread appends the rows it finds to its own storage. Half the candidates of
-  // a block lie beyond the radius, so a branch per candidate is mispredicted half the time: the distances are
-  // computed for all of them first and the rows filled by stores that advance a count by the test's outcome
-  // (27% less CPU than a branch per candidate and run, 80k particles of a wave tank).
+  // Particle by particle in index order, each thread a contiguous range, so that each thread's storage holds its
+  // rows in index order and the models' loops over the particles read the list front to back (rows in cell order
+  // instead: the particles that changed cells since the last reordering sent every loop jumping, and the loops over
+  // the near run took 1.7-2.4 times as long). The candidates of a cell (coordinates side by side, in index order)
+  // are gathered once for a run of particles in that cell: after a reordering by cell, a cell's particles are
+  // consecutive. Half the candidates of a block lie beyond the radius, so a branch per candidate is mispredicted
+  // half the time: the distances are computed for all of them first and the rows filled by stores that advance a
+  // count by the test's outcome (27% less CPU than a branch per candidate and run, 80k particles of a wave tank).
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num();
     Storage& mine = storage_[static_cast<std::size_t>(thread)];
-    mine.index.clear();
-    mine.distance.clear();
+    fit_capacity(mine);
     std::vector<int> candidates, within;
     std::vector<double> cx, cy, r;
-#pragma omp for schedule(dynamic, 32)
-    for (int c = 0; c < cells.cell_count(); ++c) {
-      if (cells.cell_begin(c) == cells.cell_end(c)) continue;
-      cells.block_members(c, reach, candidates);
-      const int m = static_cast<int>(candidates.size());
-      cx.resize(m);
-      cy.resize(m);
-      r.resize(m);
-      within.resize(m);
+    int gathered = -1;  // the cell whose candidates are in candidates, cx, cy
+    int m = 0;
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const int c = cells.cell_of(positions[i]);
+      if (c != gathered) {
+        cells.block_members(c, reach, candidates);
+        m = static_cast<int>(candidates.size());
+        cx.resize(m);
+        cy.resize(m);
+        r.resize(m);
+        within.resize(m);
+        for (int k = 0; k < m; ++k) {
+          cx[k] = positions[candidates[k]].x();
+          cy[k] = positions[candidates[k]].y();
+        }
+        gathered = c;
+      }
+      const double xi = positions[i].x(), yi = positions[i].y();
       for (int k = 0; k < m; ++k) {
-        cx[k] = positions[candidates[k]].x();
-        cy[k] = positions[candidates[k]].y();
+        const double dx = cx[k] - xi, dy = cy[k] - yi;
+        r[k] = dx * dx + dy * dy;  // squared here, the distance below for those within
       }
-      for (const int* member = cells.cell_begin(c); member != cells.cell_end(c); ++member) {
-        const int i = *member;
-        const double xi = positions[i].x(), yi = positions[i].y();
-        for (int k = 0; k < m; ++k) {
-          const double dx = cx[k] - xi, dy = cy[k] - yi;
-          r[k] = dx * dx + dy * dy;  // squared here, the distance below for those within
-        }
-        int found = 0;
-        for (int k = 0; k < m; ++k) {
-          within[found] = k;
-          found += (r[k] < far2) & (candidates[k] != i);
-        }
-        const std::size_t start = mine.index.size();
-        mine.index.resize(start + 2 * static_cast<std::size_t>(found));
-        mine.distance.resize(start + 2 * static_cast<std::size_t>(found));
-        int* row_index = mine.index.data() + start;
-        double* row_distance = mine.distance.data() + start;
-        // Near or far by the distance itself, as the visits tell them apart (not by r2 against near^2).
-        int near = 0;
-        for (int q = 0; q < found; ++q) {
-          const int k = within[q];
-          r[k] = std::sqrt(r[k]);
-          row_index[near] = candidates[k];
-          row_distance[near] = r[k];
-          near += r[k] < near_outer;
-        }
-        int count = near;
-        for (int q = 0; q < found; ++q) {
-          const int k = within[q];
-          row_index[count] = candidates[k];
-          row_distance[count] = r[k];
-          count += r[k] >= far_inner;
-        }
-        mine.index.resize(start + static_cast<std::size_t>(count));
-        mine.distance.resize(start + static_cast<std::size_t>(count));
-        const int begin = static_cast<int>(start);
-        rows_[i] = {thread, begin, begin + near, begin + count};
+      int found = 0;
+      for (int k = 0; k < m; ++k) {
+        within[found] = k;
+        found += (r[k] < far2) & (candidates[k] != i);
       }
+      const std::size_t start = mine.index.size();
+      mine.index.resize(start + 2 * static_cast<std::size_t>(found));
+      mine.distance.resize(start + 2 * static_cast<std::size_t>(found));
+      int* row_index = mine.index.data() + start;
+      double* row_distance = mine.distance.data() + start;
+      // Near or far by the distance itself, as the visits tell them apart (not by r2 against near^2).
+      int near = 0;
+      for (int q = 0; q < found; ++q) {
+        const int k = within[q];
+        r[k] = std::sqrt(r[k]);
+        row_index[near] = candidates[k];
+        row_distance[near] = r[k];
+        near += r[k] < near_outer;
+      }
+      int count = near;
+      for (int q = 0; q < found; ++q) {
+        const int k = within[q];
+        row_index[count] = candidates[k];
+        row_distance[count] = r[k];
+        count += r[k] >= far_inner;
+      }
+      mine.index.resize(start + static_cast<std::size_t>(count));
+      mine.distance.resize(start + static_cast<std::size_t>(count));
+      const int begin = static_cast<int>(start);
+      rows_[i] = {thread, begin, begin + near, begin + count};
     }
   }
 }

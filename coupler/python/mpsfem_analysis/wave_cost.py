@@ -24,6 +24,7 @@ import datetime
 import json
 import math
 import os
+import re
 import shutil
 import time
 import tomllib
@@ -149,13 +150,27 @@ def _measure(case_name: str, case: dict, snapshot: Path, t0: float, setting: tup
         row.update(steps=len(steps), ms_per_step=1e3 * wall / len(steps), ppe_iterations=float(steps[:, 2].mean()),
                    wall_per_simulated_s=wall / covered,
                    particles=int(steps[-1, 5]) if steps.shape[1] > 5 else None)  # fluid particles at the end
+    row["peak_mb"], row["bytes_per_particle"] = _peak_memory(folder / "run" / "logs" / "fluid.log")
     shutil.rmtree(folder, ignore_errors=True)
     return row
 
 
+def _peak_memory(log: Path) -> tuple[float, float]:
+    """(MB, bytes per particle) of the fluid's peak resident memory, from the line it prints at its end; NaN without."""
+    try:
+        for line in reversed(log.read_text().splitlines()):
+            m = re.search(r"peak memory ([0-9.]+) MB, ([0-9.]+) bytes per particle", line)
+            if m:
+                return float(m.group(1)), float(m.group(2))
+    except OSError:
+        pass
+    return math.nan, math.nan
+
+
 def _table(rows: list[dict]) -> str:
     lines = ["| case | dt | threads | from [s] | steps | ms per step | PPE iterations | wall s per simulated s "
-             "| against the case's cheapest |", "|---|---|---|---|---|---|---|---|---|"]
+             "| against the case's cheapest | peak memory [MB] | bytes per particle |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     cheapest = {}
     for r in rows:
         key = (r["case"], r["threads"])
@@ -165,7 +180,7 @@ def _table(rows: list[dict]) -> str:
         ratio = r["wall_per_simulated_s"] / cheapest.get((r["case"], r["threads"]), math.nan)
         lines.append(f"| {r['case']} | {r['setting']} | {r['threads']} | {r['from_s']:.2f} | {r['steps']} "
                      f"| {r['ms_per_step']:.1f} | {r['ppe_iterations']:.1f} | {r['wall_per_simulated_s']:.1f} "
-                     f"| {ratio:.2f} |")
+                     f"| {ratio:.2f} | {r.get('peak_mb', math.nan):.0f} | {r.get('bytes_per_particle', math.nan):.0f} |")
     return "\n".join(lines) + "\n"
 
 

@@ -29,6 +29,8 @@ class CellList {
   // The particles of cell c, in increasing index.
   const int* cell_begin(int c) const { return sorted_.data() + start_[c]; }
   const int* cell_end(int c) const { return sorted_.data() + start_[c + 1]; }
+  // The cell a position falls in (positions outside the box built on go to its border cells).
+  int cell_of(const Vec2& at) const { return cell_y(at) * nx_ + cell_x(at); }
   // The particles of the cells within `reach` cells of cell c (every candidate of its members), in increasing index.
   void block_members(int c, int reach, std::vector<int>& out) const;
 
