@@ -11,8 +11,11 @@ carries it; git does not: .gitignore), so the benchmark can be run again on the 
 snapshots are gone (a finished run's pack keeps none). Where a case has no state at all, neither kept nor in its
 runs, the benchmark makes one: it runs the case, with the setting of its cheapest run, from t = 0 to --at and keeps
 the last snapshot in STUDY/states/<case>/; that costs what the study's runs took per simulated second times --at
-(printed before it starts). It prints, per run, the steps, ms per step, mean PPE iterations and wall seconds per simulated second (the whole process: start-up, reading the snapshot and writing its
-output included; with a span of 0.1 s the start-up is a few per cent of the shortest run), and writes them to
+(printed before it starts). A study folder with no runs left but kept states of the study's default cases is
+benchmarked on those cases as their files say, with the study's default time-step settings. It prints, per run,
+the steps, ms per step, mean PPE iterations and wall seconds per simulated second (the whole process: start-up,
+reading the snapshot and writing its output included; with a span of 0.1 s the start-up is a few per cent of the
+shortest run), the fluid's peak memory (as it reports it) and the mean ms of each phase of a step, and writes them to
 STUDY/wave_cost.json, from which `./mpsfem study waves` adds them to its table and plot.
 """
 
@@ -150,6 +153,8 @@ def _measure(case_name: str, case: dict, snapshot: Path, t0: float, setting: tup
         row.update(steps=len(steps), ms_per_step=1e3 * wall / len(steps), ppe_iterations=float(steps[:, 2].mean()),
                    wall_per_simulated_s=wall / covered,
                    particles=int(steps[-1, 5]) if steps.shape[1] > 5 else None)  # fluid particles at the end
+        if steps.shape[1] >= 12:  # the phases' means over the steps, in ms (the fluid's `steps_columns`)
+            row["phases_ms"] = dict(zip(PHASES, (float(x) for x in steps[:, 7:12].mean(axis=0))))
     row["peak_mb"], row["bytes_per_particle"] = _peak_memory(folder / "run" / "logs" / "fluid.log")
     shutil.rmtree(folder, ignore_errors=True)
     return row
@@ -167,10 +172,18 @@ def _peak_memory(log: Path) -> tuple[float, float]:
     return math.nan, math.nan
 
 
+PHASES = ("neighbours", "assembly", "ppe_setup", "ppe_solve", "rest")
+
+
+def _phases(row: dict) -> str:
+    return " / ".join(f"{row['phases_ms'][p]:.1f}" for p in PHASES) if "phases_ms" in row else "-"
+
+
 def _table(rows: list[dict]) -> str:
     lines = ["| case | dt | threads | from [s] | steps | ms per step | PPE iterations | wall s per simulated s "
-             "| against the case's cheapest | peak memory [MB] | bytes per particle |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| against the case's cheapest | peak memory [MB] | bytes per particle "
+             "| ms: neighbours / assembly / PPE set-up / solve / rest |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     cheapest = {}
     for r in rows:
         key = (r["case"], r["threads"])
@@ -180,7 +193,8 @@ def _table(rows: list[dict]) -> str:
         ratio = r["wall_per_simulated_s"] / cheapest.get((r["case"], r["threads"]), math.nan)
         lines.append(f"| {r['case']} | {r['setting']} | {r['threads']} | {r['from_s']:.2f} | {r['steps']} "
                      f"| {r['ms_per_step']:.1f} | {r['ppe_iterations']:.1f} | {r['wall_per_simulated_s']:.1f} "
-                     f"| {ratio:.2f} | {r.get('peak_mb', math.nan):.0f} | {r.get('bytes_per_particle', math.nan):.0f} |")
+                     f"| {ratio:.2f} | {r.get('peak_mb', math.nan):.0f} | {r.get('bytes_per_particle', math.nan):.0f} "
+                     f"| {_phases(r)} |")
     return "\n".join(lines) + "\n"
 
 
