@@ -130,6 +130,10 @@ void Recorder::iteration(const protocol::Time& time, double change) {
 }
 
 void Recorder::window_done(const protocol::Time& time, const WindowReport& report) {
+  // The window's rows are made durable before its tick is written, so that a file cut off by a kill never lists
+  // a window whose rows it lacks (the library may write a dataset's new extent to the file before a flush, in any
+  // order: a killed coupler once left 27 window ticks over 25 windows' pressures).
+  out_.flush();
   window_tick_.append(time.tick);
   window_jump_.append(report.position_jump);
   window_iterations_.append(report.iterations);
