@@ -8,9 +8,13 @@ docs/results (compare_tip.py, whose functions this uses).
 Issue 29's criteria 5 and 6 on the same runs: the gate inside the three references' band widened by 5 mm over
 0-0.4 s with its peak in 39-50 mm; the obstacle's peak within 10% of the four codes' mean at 0.20-0.28 s.
 
+The obstacle is read where the four codes report it, at its top-left corner (obstacle_top); the gate at its free
+end's axis, as its references give it.
+
 Measured 2026-12-24 (one scheme, wall condition with its contact rule, the corotational beam's damping on its
-deformation only): the gate peaks at 39.2 mm at 0.102 s and stays in the band; the obstacle peaks at 39.0 mm at
-0.224 s (-16.1% of the codes' mean 46.5 mm); 6-11 min each on 1 thread.
+deformation only): the gate peaks at 39.2 mm at 0.102 s and stays in the band, 6-11 min on 1 thread. 2026-12-25,
+the obstacle at the case's 0.003 m: its corner peaks at 42.6 mm at 0.235 s (-8.5% of the codes' mean 46.5 mm),
+11-14 min on 1 thread.
 """
 
 from __future__ import annotations
@@ -25,18 +29,29 @@ import numpy as np
 import pytest
 
 from coupled_runs import ROOT, launch, write_case
-from mpsfem_analysis.compare_tip import load_reference, peak, tip_history  # the figures' own reading
+from mpsfem_analysis.compare_tip import corner_history, load_reference, peak, tip_history  # the figures' own reading
 
 DATA = ROOT / "cases" / "reference"
 PEAK_MARGIN = 0.25  # of the references' smallest and largest peak
 TIME_MARGIN = 0.03  # s, around their earliest and latest peak time
 
 
-def check_peak(run, references: str, measured) -> None:
+def gate_tip(run) -> np.ndarray:
+    """Rows (t, x) of the gate's free end, its axis, as the references give it."""
+    return tip_history(run, 0, 0)
+
+
+def obstacle_top(run) -> np.ndarray:
+    """Rows (t, x) of the obstacle's top-left corner, the point the four codes report (its upstream face is the
+    left of the plate's axis from foot to top; docs/results/elastic_obstacle/make_tip.py)."""
+    return corner_history(run, 0, "left")[:, :2]
+
+
+def check_peak(rows, references: str, measured) -> None:
     files = sorted(glob.glob(str(DATA / references)))
     if not files:
         pytest.fail(f"reference data not found: {DATA / references}")
-    when, value = peak(tip_history(run, 0, 0))
+    when, value = peak(rows)
     theirs = np.array([peak(load_reference(path, False)) for path in files])
     low, high = (1 - PEAK_MARGIN) * theirs[:, 1].min(), (1 + PEAK_MARGIN) * theirs[:, 1].max()
     early, late = theirs[:, 0].min() - TIME_MARGIN, theirs[:, 0].max() + TIME_MARGIN
@@ -65,16 +80,16 @@ def runs(tmp_path_factory):
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.parametrize("case, references", [
-    pytest.param("elastic_gate", "elastic_gate/*_x*", marks=pytest.mark.benchmark(
+@pytest.mark.parametrize("case, reading, references", [
+    pytest.param("elastic_gate", gate_tip, "elastic_gate/*_x*", marks=pytest.mark.benchmark(
         name="2: elastic gate", figure="tip x peak and its time",
         target="the references' peaks -25%/+25%, their times +-0.03 s")),
-    pytest.param("elastic_obstacle", "elastic_obstacle/*.csv", marks=pytest.mark.benchmark(
+    pytest.param("elastic_obstacle", obstacle_top, "elastic_obstacle/*.csv", marks=pytest.mark.benchmark(
         name="3: elastic obstacle", figure="tip x peak and its time",
         target="the references' peaks -25%/+25%, their times +-0.03 s")),
 ])
-def test_the_tip_peaks_with_the_references(runs, case, references, measured):
-    check_peak(runs(case), references, measured)
+def test_the_tip_peaks_with_the_references(runs, case, reading, references, measured):
+    check_peak(reading(runs(case)), references, measured)
 
 
 def gate_band(t):
@@ -92,7 +107,7 @@ def gate_band(t):
 @pytest.mark.benchmark(name="2: elastic gate", figure="tip x over 0-0.4 s and its peak (issue 29)",
                        target="inside the references' band + 5 mm; peak 39-50 mm")
 def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs, measured):
-    rows = tip_history(runs("elastic_gate"), 0, 0)
+    rows = gate_tip(runs("elastic_gate"))
     inside = rows[:, 0] <= 0.4
     t, x = rows[inside, 0], rows[inside, 1]
     assert len(t) > 700, f"{len(t)} structure steps over 0-0.4 s"
@@ -107,15 +122,13 @@ def test_issue29_gate_stays_in_the_band_and_peaks_at_39_to_50_mm(runs, measured)
 
 @pytest.mark.validation
 @pytest.mark.timeout(5400)
-@pytest.mark.xfail(reason="issue 29, measured 2026-12-24: the obstacle peaks at 40.0 mm at 0.236 s, -14.0% of the "
-                   "codes' mean 46.5 mm (10% asked)", strict=False)
-@pytest.mark.benchmark(name="3: elastic obstacle", figure="tip x peak against the four codes' mean (issue 29)",
+@pytest.mark.benchmark(name="3: elastic obstacle", figure="top-left corner's x peak against the four codes' mean (issue 29)",
                        target="within 10% of the mean, at 0.20-0.28 s")
 def test_issue29_obstacle_peaks_within_10_percent_of_the_codes_mean(runs, measured):
     files = sorted(glob.glob(str(DATA / "elastic_obstacle" / "*.csv")))
     assert len(files) == 4, f"expected the four codes' curves, found {len(files)}"
     mean = np.mean([peak(load_reference(path, False))[1] for path in files])
-    when, value = peak(tip_history(runs("elastic_obstacle"), 0, 0))
+    when, value = peak(obstacle_top(runs("elastic_obstacle")))
     measured(f"{value * 1e3:.1f} mm at {when:.3f} s ({value / mean - 1:+.1%} of {mean * 1e3:.1f} mm)")
     assert 0.20 <= when <= 0.28, f"peak at {when:.3f} s"
     assert abs(value / mean - 1) <= 0.10, f"peak {value * 1e3:.1f} mm against the codes' mean {mean * 1e3:.1f} mm"
@@ -136,7 +149,7 @@ def obstacle_variant(tmp_path, name: str, overrides: dict, threads: int = 1) -> 
                              "--output", str(out)], capture_output=True, text=True, timeout=5400,
                             env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
     assert result.returncode == 0, result.stderr
-    return peak(tip_history(out, 0, 0))[1]
+    return peak(obstacle_top(out))[1]
 
 
 @pytest.mark.validation
@@ -146,9 +159,10 @@ def obstacle_variant(tmp_path, name: str, overrides: dict, threads: int = 1) -> 
 def test_issue29_obstacle_peak_is_robust_within_5_percent(runs, tmp_path, measured):
     """Criterion 6's robustness: runs that differ only in the PPE tolerance (1e-6, 1e-8), the structure's tolerance
     (1e-8, 1e-10), the thread count (1, 2) or the structure solver (fem-beam, OpenSees) peak within 5% of each
-    other. Measured 2026-12-24, one run each: 40.0, 39.7, 39.6, 39.2 and 39.3 mm (2.0%), 8-13 min each."""
+    other. Measured 2026-12-25 at the case's 0.003 m, the top-left corner, one run each: 42.6, 42.2, 41.6, 41.9 and
+    41.5 mm (2.7%), 10-20 min each."""
     peaks = {
-        "as the case says": peak(tip_history(runs("elastic_obstacle"), 0, 0))[1],
+        "as the case says": peak(obstacle_top(runs("elastic_obstacle")))[1],
         "PPE tolerance 1e-8": obstacle_variant(tmp_path, "ppe", {"fluid.ppe.tolerance": 1e-8}),
         "structure tolerance 1e-10": obstacle_variant(tmp_path, "structure", {"structure.tolerance": 1e-10}),
         "2 threads": obstacle_variant(tmp_path, "threads", {}, threads=2),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import glob
+import tomllib
 from pathlib import Path
 
 import h5py
@@ -29,20 +30,48 @@ def load_reference(path: str, offset: bool) -> np.ndarray:
     return rows
 
 
-def tip_history(run: Path, component: int, body: int) -> np.ndarray:
+def end_history(run: Path, body: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(t, x, y, rotation) of the body's `end` node (its axis's free end) over the structure steps of a run."""
     with h5py.File(run / "interface.h5", "r") as f:
         displacement = f["structure/result/displacement"][()]
         tick = f["structure/result/tick"][()]
         node_body = f["structure/nodes/body"][()]
         seconds_per_tick = float(f.attrs["seconds_per_tick"])
-    last_node = np.flatnonzero(node_body == body)[-1]  # the body's `end` node
-    return np.column_stack([tick * seconds_per_tick, displacement[:, last_node, component]])
+    end = displacement[:, np.flatnonzero(node_body == body)[-1], :]
+    return tick * seconds_per_tick, end[:, 0], end[:, 1], end[:, 2]
 
 
-def write_tip_csv(run: Path, out: Path, body: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """out/tip.csv (header t,x,y: s and m of the body's free-end displacement, every structure step); returns them."""
-    t, x = tip_history(run, 0, body).T
-    y = tip_history(run, 1, body)[:, 1]
+def tip_history(run: Path, component: int, body: int) -> np.ndarray:
+    """Rows (t, displacement) of the body's axis at its free end, component 0 (x) or 1 (y)."""
+    t, x, y, _ = end_history(run, body)
+    return np.column_stack([t, (x, y)[component]])
+
+
+def corner_history(run: Path, body: int, side: str) -> np.ndarray:
+    """Rows (t, x, y) of the displacement of a corner of the body's free end: the end section's point half the
+    body's thickness (from the run's case.toml) to the `side` ("left" or "right") of its axis, looking from its
+    `start` to its `end`. The section turns rigidly with the end node's rotation (the beam's plane sections)."""
+    with open(run / "case.toml", "rb") as f:
+        spec = tomllib.load(f)["bodies"][body]
+    axis = np.subtract(spec["end"], spec["start"], dtype=float)
+    axis /= np.linalg.norm(axis)
+    left = np.array([-axis[1], axis[0]])
+    if side not in ("left", "right"):
+        raise ValueError(f"corner side {side!r}: expected 'left' or 'right'")
+    offset = 0.5 * float(spec["thickness"]) * (left if side == "left" else -left)
+    t, x, y, rotation = end_history(run, body)
+    c, s = np.cos(rotation), np.sin(rotation)
+    return np.column_stack([t, x + c * offset[0] - s * offset[1] - offset[0], y + s * offset[0] + c * offset[1] - offset[1]])
+
+
+def write_tip_csv(run: Path, out: Path, body: int = 0, corner: str | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """out/tip.csv (header t,x,y: s and m of the body's free-end displacement, every structure step): of its axis, or
+    with `corner` ("left" / "right") of that corner of its end (corner_history); returns them."""
+    if corner is None:
+        t, x, y, _ = end_history(run, body)
+    else:
+        t, x, y = corner_history(run, body, corner).T
     out.mkdir(parents=True, exist_ok=True)
     np.savetxt(out / "tip.csv", np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
     return t, x, y
