@@ -9,9 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <vector>
 
 namespace mpsfem::fluid {
 namespace {
@@ -38,8 +40,7 @@ double exact_pressure(const Vec2& at) {
 
 struct Sensor {
   Vec2 at;
-  double sum = 0.0, sum_squares = 0.0;
-  int samples = 0;
+  std::vector<double> pressure;  // every step of the window
 };
 
 std::map<std::int64_t, Sensor> run_tank() {
@@ -64,13 +65,38 @@ std::map<std::int64_t, Sensor> run_tank() {
     for (std::size_t i = 0; i < p.size(); ++i) {
       auto found = sensors.find(p.id[i]);
       if (found == sensors.end()) continue;
-      Sensor& s = found->second;
-      s.sum += p.pressure[i];
-      s.sum_squares += p.pressure[i] * p.pressure[i];
-      ++s.samples;
+      found->second.pressure.push_back(p.pressure[i]);
     }
   }
   return sensors;
+}
+
+// The mean of the values, or with `about` the mean square of their distance from it.
+double mean_of(const std::vector<double>& values, double about = std::nan("")) {
+  double sum = 0.0;
+  for (double v : values) sum += std::isnan(about) ? v : (v - about) * (v - about);
+  return sum / static_cast<double>(values.size());
+}
+
+// Not asserted, a diagnosis of what the scatter is made of: the part all sensors share (each step's mean over them),
+// how much of that alternates from one step to the next, and each sensor's own part
+// (docs/notes/2026-12-25-wall-pressure-scatter.md).
+void report_common_mode(const std::map<std::int64_t, Sensor>& sensors) {
+  std::size_t steps = sensors.begin()->second.pressure.size();  // wall particles stay: all sample every step
+  for (const auto& [id, s] : sensors) steps = std::min(steps, s.pressure.size());
+  std::vector<double> common(steps, 0.0);
+  for (const auto& [id, s] : sensors)
+    for (std::size_t k = 0; k < steps; ++k) common[k] += s.pressure[k] / sensors.size();
+  double own = 0.0, alternation = 0.0;  // own: the mean over sensors of the variance of their distance from it
+  for (const auto& [id, s] : sensors) {
+    std::vector<double> apart(steps);
+    for (std::size_t k = 0; k < steps; ++k) apart[k] = s.pressure[k] - common[k];
+    own += mean_of(apart, mean_of(apart)) / sensors.size();
+  }
+  for (std::size_t k = 1; k < steps; ++k) alternation += (common[k] - common[k - 1]) * (common[k] - common[k - 1]);
+  std::printf("tilted tank: the sensors' common mode scatters by %.1f Pa (%.1f Pa from one step to the next, over "
+              "sqrt 2), each sensor's own part by %.1f Pa\n", std::sqrt(mean_of(common, mean_of(common))),
+              std::sqrt(alternation / (2.0 * (steps - 1))), std::sqrt(own));
 }
 
 TEST(WallPressure, Issue29TiltedTankWallsCarryRhoGhPlusRhoAx) {
@@ -79,9 +105,9 @@ TEST(WallPressure, Issue29TiltedTankWallsCarryRhoGhPlusRhoAx) {
   double worst_mean = 0.0, worst_scatter = 0.0;
   int compared = 0;
   for (const auto& [id, s] : sensors) {
-    ASSERT_GT(s.samples, 2000) << "wall particle " << id;
-    const double mean = s.sum / s.samples;
-    const double scatter = std::sqrt(std::max(0.0, s.sum_squares / s.samples - mean * mean));
+    ASSERT_GT(s.pressure.size(), 2000u) << "wall particle " << id;
+    const double mean = mean_of(s.pressure);
+    const double scatter = std::sqrt(mean_of(s.pressure, mean));
     const double exact = exact_pressure(s.at);
     const double error = std::abs(mean / exact - 1.0);
     worst_mean = std::max(worst_mean, error);
@@ -95,6 +121,7 @@ TEST(WallPressure, Issue29TiltedTankWallsCarryRhoGhPlusRhoAx) {
   EXPECT_EQ(compared, static_cast<int>(sensors.size()));
   std::printf("tilted tank: %d wall particles, worst error of the mean %.4f (tolerance 0.02), worst standard "
               "deviation / mean %.4f (tolerance 0.05)\n", compared, worst_mean, worst_scatter);
+  report_common_mode(sensors);
 }
 
 }  // namespace
