@@ -8,6 +8,7 @@ import resource
 import signal
 import subprocess
 import sys
+import time
 
 from coupled_runs import demo_case, start, write_case
 from mpsfem_launch.processes import Process, stop_all
@@ -61,3 +62,24 @@ def test_a_finished_run_says_what_cpu_each_process_used(tmp_path):
     low = 100 * max(coupler + structure - 0.01, 0) / (coupler + fluid + structure + 0.005)
     high = 100 * (coupler + structure + 0.01) / max(coupler + fluid + structure - 0.015, 1e-9)
     assert low - 0.05 <= share <= high + 0.05
+
+
+def test_a_stopped_process_ends_at_once_when_the_launcher_stops_it(tmp_path):
+    """A participant that was stopped (SIGSTOP: the fault tests' "silent" case, a suspended job) and that handles
+    SIGTERM, as the solvers do to leave their outputs readable, holds the SIGTERM until it runs again; the launcher
+    lets it run, so it ends at the SIGTERM, not at the grace period's SIGKILL."""
+    handles_term = ("import signal, sys, time\n"
+                    "signal.signal(signal.SIGTERM, lambda *_: sys.exit(3))\n"
+                    "print('ready', flush=True)\n"
+                    "time.sleep(60)\n")
+    stopped = Process("structure", [sys.executable, "-c", handles_term], tmp_path / "s.log")
+    deadline = time.monotonic() + 30
+    while "ready" not in stopped.tail and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert "ready" in stopped.tail
+    stopped.popen.send_signal(signal.SIGSTOP)
+    began = time.monotonic()
+    stopped.stop(grace_s=5.0)
+    assert time.monotonic() - began < 2.0
+    assert stopped.popen.returncode == 3  # its own handler ran: not the SIGKILL
+    stopped.finish_log()

@@ -85,6 +85,9 @@ class Process:
             return
         self.stopped_by_launcher = True
         self.popen.send_signal(signal.SIGTERM)
+        # A process that was stopped (SIGSTOP, a debugger, a suspended terminal job) holds the SIGTERM until it runs
+        # again: let it run, so that it ends now rather than at the grace period's SIGKILL.
+        self.popen.send_signal(signal.SIGCONT)
         try:
             self._reap(lambda: self.popen.wait(timeout=grace_s))
         except subprocess.TimeoutExpired:
