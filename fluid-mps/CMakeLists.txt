@@ -84,8 +84,9 @@ fluid_test(hydrostatic fluid ONE_PROCESS)
 # The walls' pressure in a tank under tilted gravity: issue 29's first criterion (default suite). An expected
 # failure: the time-mean is within 2.1% of rho (g h + a x), but the raw pressure scatters by 110-150 Pa per step (up
 # to 42% of the mean) against the 5% asked (docs/notes/2026-12-24-wall-condition.md; 90-280 Pa, 80%, before the
-# source's number density over 4 l0); most of it is one mode all walls share, alternating from step to step, whose
-# size is chaotic between runs (docs/notes/2026-12-25-wall-pressure-scatter.md).
+# source's number density over 4 l0); most of it is one mode all walls share, alternating from step to step. From
+# starts perturbed by 1e-6 l0 the worst sensor scatters by 58-68% and a corner's wall particle is dry
+# (docs/notes/2026-12-25-wall-pressure-scatter.md).
 fluid_test(wall_pressure fluid ONE_PROCESS)
 set_tests_properties(fluid.wall_pressure PROPERTIES WILL_FAIL TRUE)
 # The still tank's level after 5 s: issue 29's seventh criterion, its hydrostatic part (default suite; 36 s). An
