@@ -71,10 +71,17 @@ std::map<std::int64_t, Sensor> run_tank() {
   return sensors;
 }
 
-// The mean of the values, or with `about` the mean square of their distance from it.
-double mean_of(const std::vector<double>& values, double about = std::nan("")) {
+double average(const std::vector<double>& values) {
   double sum = 0.0;
-  for (double v : values) sum += std::isnan(about) ? v : (v - about) * (v - about);
+  for (double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+// The mean square distance of the values from their mean.
+double variance(const std::vector<double>& values) {
+  const double m = average(values);
+  double sum = 0.0;
+  for (double v : values) sum += (v - m) * (v - m);
   return sum / static_cast<double>(values.size());
 }
 
@@ -88,14 +95,14 @@ void report_common_mode(const std::map<std::int64_t, Sensor>& sensors) {
   for (const auto& [id, s] : sensors)
     for (std::size_t k = 0; k < steps; ++k) common[k] += s.pressure[k] / sensors.size();
   double own = 0.0, alternation = 0.0;  // own: the mean over sensors of the variance of their distance from it
+  std::vector<double> apart(steps);
   for (const auto& [id, s] : sensors) {
-    std::vector<double> apart(steps);
     for (std::size_t k = 0; k < steps; ++k) apart[k] = s.pressure[k] - common[k];
-    own += mean_of(apart, mean_of(apart)) / sensors.size();
+    own += variance(apart) / sensors.size();
   }
   for (std::size_t k = 1; k < steps; ++k) alternation += (common[k] - common[k - 1]) * (common[k] - common[k - 1]);
   std::printf("tilted tank: the sensors' common mode scatters by %.1f Pa (%.1f Pa from one step to the next, over "
-              "sqrt 2), each sensor's own part by %.1f Pa\n", std::sqrt(mean_of(common, mean_of(common))),
+              "sqrt 2), each sensor's own part by %.1f Pa\n", std::sqrt(variance(common)),
               std::sqrt(alternation / (2.0 * (steps - 1))), std::sqrt(own));
 }
 
@@ -106,8 +113,8 @@ TEST(WallPressure, Issue29TiltedTankWallsCarryRhoGhPlusRhoAx) {
   int compared = 0;
   for (const auto& [id, s] : sensors) {
     ASSERT_GT(s.pressure.size(), 2000u) << "wall particle " << id;
-    const double mean = mean_of(s.pressure);
-    const double scatter = std::sqrt(mean_of(s.pressure, mean));
+    const double mean = average(s.pressure);
+    const double scatter = std::sqrt(variance(s.pressure));
     const double exact = exact_pressure(s.at);
     const double error = std::abs(mean / exact - 1.0);
     worst_mean = std::max(worst_mean, error);

@@ -51,29 +51,29 @@ def corner_history(run: Path, body: int, side: str) -> np.ndarray:
     """Rows (t, x, y) of the displacement of a corner of the body's free end: the end section's point half the
     body's thickness (from the run's case.toml) to the `side` ("left" or "right") of its axis, looking from its
     `start` to its `end`. The section turns rigidly with the end node's rotation (the beam's plane sections)."""
+    if side not in ("left", "right"):
+        raise ValueError(f"corner side {side!r}: expected 'left' or 'right'")
     with open(run / "case.toml", "rb") as f:
         spec = tomllib.load(f)["bodies"][body]
     axis = np.subtract(spec["end"], spec["start"], dtype=float)
     axis /= np.linalg.norm(axis)
     left = np.array([-axis[1], axis[0]])
-    if side not in ("left", "right"):
-        raise ValueError(f"corner side {side!r}: expected 'left' or 'right'")
     offset = 0.5 * float(spec["thickness"]) * (left if side == "left" else -left)
     t, x, y, rotation = end_history(run, body)
     c, s = np.cos(rotation), np.sin(rotation)
     return np.column_stack([t, x + c * offset[0] - s * offset[1] - offset[0], y + s * offset[0] + c * offset[1] - offset[1]])
 
 
-def write_tip_csv(run: Path, out: Path, body: int = 0, corner: str | None = None
+def write_tip_csv(run: Path, out: Path, body: int = 0, corner: str | None = None, name: str = "tip.csv"
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """out/tip.csv (header t,x,y: s and m of the body's free-end displacement, every structure step): of its axis, or
+    """out/<name> (header t,x,y: s and m of the body's free-end displacement, every structure step): of its axis, or
     with `corner` ("left" / "right") of that corner of its end (corner_history); returns them."""
     if corner is None:
         t, x, y, _ = end_history(run, body)
     else:
         t, x, y = corner_history(run, body, corner).T
     out.mkdir(parents=True, exist_ok=True)
-    np.savetxt(out / "tip.csv", np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
+    np.savetxt(out / name, np.column_stack([t, x, y]), delimiter=",", header="t,x,y", comments="", fmt="%.6e")
     return t, x, y
 
 

@@ -38,7 +38,7 @@ from mpsfem_launch.overrides import apply_override
 from mpsfem_launch.run import INTERRUPTED, say
 from mpsfem_launch.scene import ROOT
 
-from .compare_tip import tip_history
+from .compare_tip import end_history
 from .engine import run_cases
 from .stability_study import _fluid_reached, _reached_and_passes, classify
 from .wave_analysis import fit_harmonics, steady_window, wave_from_case
@@ -195,11 +195,10 @@ def wave_errors(case: dict, run: Path, reference: Path, end: float) -> dict:
 
 def _tip(run: Path) -> np.ndarray | None:
     try:
-        x = tip_history(run, 0, 0)
-        y = tip_history(run, 1, 0)
+        t, x, y, _ = end_history(run, 0)
     except (OSError, KeyError):
         return None
-    return np.column_stack([x, y[:, 1]])  # t, x, y
+    return np.column_stack([t, x, y])
 
 
 def tip_rms(tip: np.ndarray, reference: np.ndarray) -> float:

@@ -117,6 +117,9 @@ def _settings(runs: dict[str, list[tuple[Path, dict, dict]]]) -> list[tuple[str,
     return list(found.values())
 
 
+PHASES = ("neighbours", "assembly", "ppe_setup", "ppe_solve", "rest")  # the fluid's steps columns 7-11, in ms
+
+
 def _measure(case_name: str, case: dict, snapshot: Path, t0: float, setting: tuple[str, bool, float], span: float,
              threads: int, folder: Path) -> dict:
     """One timed resumption from the snapshot; folder is made and removed."""
@@ -170,9 +173,6 @@ def _peak_memory(log: Path) -> tuple[float, float]:
     except OSError:
         pass
     return math.nan, math.nan
-
-
-PHASES = ("neighbours", "assembly", "ppe_setup", "ppe_solve", "rest")
 
 
 def _phases(row: dict) -> str:

@@ -32,8 +32,7 @@ def main():
     parser.add_argument("run", type=pathlib.Path)
     parser.add_argument("--out", type=pathlib.Path, default=HERE)
     args = parser.parse_args()
-    axis_t, axis_x, _ = write_tip_csv(args.run, args.out)
-    (args.out / "tip.csv").rename(args.out / "tip_axis.csv")
+    axis_t, axis_x, _ = write_tip_csv(args.run, args.out, name="tip_axis.csv")
     t, x, y = write_tip_csv(args.run, args.out, corner=CORNER)
     fig, ax = plt.subplots(figsize=(7, 4))
     peaks = []
