@@ -94,6 +94,14 @@ set_tests_properties(fluid.wall_pressure PROPERTIES WILL_FAIL TRUE)
 # 4 l0: docs/notes/2026-12-24-number-density-over-the-wider-radius.md).
 fluid_test(volume fluid ONE_PROCESS)
 set_tests_properties(fluid.volume PROPERTIES WILL_FAIL TRUE)
+# The momentum balance between the fluid and a held block: issue 29's second criterion (default suite; seconds). An
+# expected failure: the default gradient's pair terms are not antisymmetric, so neither the fluid's momentum nor the
+# block's load balances the pair forces. Measured 2026-12-25: the fluid's momentum change less dt (weight + solid pair
+# forces) is 2.1 weights rms over the steps (26 at worst); the block's largest load as passed on, (-2806, -551) N/m,
+# against (-104, 124) N/m from its pair forces (docs/notes/2026-12-24-momentum-of-the-body-load.md,
+# docs/notes/2026-12-25-antisymmetric-gradient-trial.md).
+fluid_test(momentum_balance fluid ONE_PROCESS)
+set_tests_properties(fluid.momentum_balance PROPERTIES WILL_FAIL TRUE)
 
 # The executable's outputs, restart and protocol participant, as a library its tests link too.
 add_library(mpsfem_fluid_app app/fluid_output.cpp app/coupled_fluid.cpp app/restart.cpp)

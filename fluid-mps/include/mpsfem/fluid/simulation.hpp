@@ -102,6 +102,10 @@ class Simulation {
   double time() const { return time_; }
   long steps() const { return steps_; }
   std::size_t neighbour_bytes() const { return neighbours_.bytes(); }
+  // Of the last step, taken at the arrangement it started from (before its move): the neighbour list with its
+  // distances, and the solid particles' facing directions (wall_condition.hpp).
+  const NeighbourList& neighbours() const { return neighbours_; }
+  const std::vector<Vec2>& facing() const { return facing_; }
 
   // Everything a step depends on, at a step boundary, so that a coupled run can compute a window again
   // (implicit coupling: protocol/SPEC.md, "Repeated windows"). The rest is rebuilt from it by every step:
