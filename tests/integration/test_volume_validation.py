@@ -4,7 +4,7 @@
   (mpsfem_analysis.volume) within 2% of the particles' own area in every snapshot until the front reaches the far
   wall;
 - the wave tank at l0 = 0.015 m (cases/wave_tank_dx0.015.toml with its Courant-limited step, to 13.5 s as the wave
-  study runs it, about 30 min on 1 thread): the mean level at the 3.0, 3.5 and 4.0 m gauges over the steady window's
+  study runs it, about 25 min on 1 thread): the mean level at the 3.0, 3.5 and 4.0 m gauges over the steady window's
   whole periods within 3 mm of the still water.
 
 Both are expected failures with what was measured (docs/results/README.md: "Dam break on a wall with pressure
@@ -58,8 +58,8 @@ def test_issue29_dam_break_keeps_its_outline_area(tmp_path, measured):
 @pytest.mark.timeout(5400)
 @pytest.mark.benchmark(name="wave study", figure="mean level at 3.0 / 3.5 / 4.0 m over whole periods, l0 = 0.015 m, "
                        "13.5 s (issue 29)", target="within 3 mm of the still water")
-@pytest.mark.xfail(reason="measured 2026-12-24: +6.0 / +6.5 / +5.9 mm (+19.9 / +20.9 / +21.3 before the source's "
-                   "number density over 4 l0)", strict=False)
+@pytest.mark.xfail(reason="measured 2026-12-24 and 2026-12-25: +6.0 / +6.5 / +5.9 mm (+19.9 / +20.9 / +21.3 "
+                   "before the source's number density over 4 l0)", strict=False)
 def test_issue29_wave_tank_keeps_its_mean_level(tmp_path, measured):
     _, run = run_case(tmp_path, "wave_tank_dx0.015", end=13.5)
     levels = gauge_mean_levels(run, GAUGES)
