@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import tomli_w
 
+from mpsfem_analysis.plot import impact_periods
 from mpsfem_analysis.wave_analysis import PistonWave
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -95,3 +96,18 @@ def test_snapshots_draw_the_structure_displaced_at_the_nearest_window_magnified_
     np.testing.assert_allclose(lines[0][0][2], [4.0, 1.165])  # 1.125 + 10 * 0.004, the window at 5.002 s
     np.testing.assert_allclose(lines[1][0][2], [4.0, 1.115])  # the window at 5.004 s
     np.testing.assert_allclose(lines[1][0][0], nodes[0])
+
+
+def test_impact_periods_of_two_runs_with_their_own_steps():
+    # Two records of one pressure signal over the same span, sampled at different (adaptive) steps, give the periods
+    # of either alone: the periods start at the signal's quietest phase.
+    wave = PistonWave(0.15, 1.2, 1.05)
+    def signal(t):
+        return np.maximum(np.cos(2 * math.pi * t / 1.2), 0.0) ** 8
+    fine = np.arange(0.0, 13.0, 1e-3)
+    coarse = np.cumsum(np.random.default_rng(5).uniform(0.8e-3, 2.0e-3, 12000))
+    coarse = coarse[coarse < 13.0]
+    a, b = np.column_stack([fine, signal(fine)]), np.column_stack([coarse, signal(coarse)])
+    both, alone = impact_periods([a, b], wave, 3.5), impact_periods([a], wave, 3.5)
+    assert len(both) >= 3 and len(both) == len(alone)
+    np.testing.assert_allclose(np.array(both), np.array(alone), atol=1.2 / 50 + 1e-9)

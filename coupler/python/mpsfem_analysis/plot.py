@@ -79,7 +79,8 @@ def impact_periods(series: list[np.ndarray], wave: PistonWave, x_lead: float, bi
     period = wave.period
     start = wave.full_amplitude_from(x_lead) + period
     t = series[0][:, 0]
-    top = np.max(np.column_stack([s[:, 1] for s in series]), axis=1)
+    # Series of runs with their own (Courant-limited) steps are read at the first one's times.
+    top = np.max(np.column_stack([np.interp(t, s[:, 0], s[:, 1]) for s in series]), axis=1)
     late = t >= start
     if not np.any(late):
         return []
