@@ -88,6 +88,7 @@ TEST(MomentumBalance, Issue29FluidAndBodyMomentumBalanceToRoundOff) {
   const Vec2 g = scene.fluid.gravity;
   const double mass = kRho * kSpacing * kSpacing;
   const double weight = mass * static_cast<double>(sim.particles().count(Kind::Fluid)) * g.norm();
+  const Vec2 fluid_weight = weight / g.norm() * g;
 
   double worst_balance = 0.0, worst_load = 0.0, largest_load = 0.0, first_balance = 0.0, balance_squares = 0.0;
   Vec2 at_largest_passed = Vec2::Zero(), at_largest_reaction = Vec2::Zero();
@@ -108,7 +109,6 @@ TEST(MomentumBalance, Issue29FluidAndBodyMomentumBalanceToRoundOff) {
     }
     const PairForces pairs = solid_pair_forces(p, position, sim.neighbours(), sim.facing(), sim.radii().gradient,
                                                sim.lattice().n0_gradient);
-    const Vec2 fluid_weight = weight / g.norm() * g;
     const double balance = (momentum_change / dt - fluid_weight - pairs.tank - pairs.block).norm() / weight;
     if (steps == 0) first_balance = balance;
     worst_balance = std::max(worst_balance, balance);

@@ -20,7 +20,7 @@ import numpy as np
 from matplotlib.tri import Triangulation
 
 from mpsfem_analysis.wave_analysis import steady_window, wave_from_case
-from mpsfem_analysis.wave_study import read_fluid
+from mpsfem_analysis.wave_study import gauge_x, read_fluid
 
 LONGEST_EDGE = 1.5  # spacings: a triangle with a longer edge spans a gap in the water, not water
 
@@ -84,14 +84,14 @@ def gauge_mean_levels(run: Path, gauges: list[str]) -> dict[str, GaugeLevel]:
     wave = wave_from_case(case)
     if wave is None:
         raise ValueError(f"{Path(run) / 'case.toml'}: no [wavemaker]")
-    where = {p["name"]: p["x"] for p in case.get("probes", []) if p.get("type") == "level"}
     _, probes = read_fluid(Path(run) / "fluid.h5")
     levels = {}
     for name in gauges:
-        if name not in where or name not in probes:
+        x = gauge_x(case, name)
+        if x is None or name not in probes:
             raise KeyError(f"{Path(run)}: no level gauge named {name!r}")
         t, level = probes[name][:, 0], probes[name][:, 1]
-        start, end, periods = steady_window(float(t[-1]), wave, where[name])
+        start, end, periods = steady_window(float(t[-1]), wave, x)
         if periods < 1:
             raise ValueError(f"{Path(run)}: {name}: the record is too short for one steady period")
         levels[name] = GaugeLevel(1000 * (mean_over(t, level, start, end) - wave.depth), periods, start, end,

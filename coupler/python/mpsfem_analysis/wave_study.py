@@ -165,7 +165,7 @@ def _run_one(case: dict, setting: str, end: float, folder: Path) -> dict:
     return summary
 
 
-def _gauge_x(case: dict, name: str) -> float | None:
+def gauge_x(case: dict, name: str) -> float | None:
     for probe in case.get("probes", []):
         if probe.get("name") == name and probe.get("type") == "level":
             return float(probe["x"])
@@ -189,7 +189,7 @@ def analyse_run(case: dict, run: Path, gauge: str = DEFAULT_GAUGE, pair: tuple[s
         return row
     row.update(particles=int(steps[0, 5]), steps=len(steps), simulated_s=float(steps[-1, 0]))
     wave = wave_from_case(case)
-    x = _gauge_x(case, gauge)
+    x = gauge_x(case, gauge)
     if wave is None or x is None or gauge not in probes:
         return row
     series = probes[gauge]
@@ -203,7 +203,7 @@ def analyse_run(case: dict, run: Path, gauge: str = DEFAULT_GAUGE, pair: tuple[s
         row.update(height_m=fit.height, height_error_pct=100 * (fit.height - wave.height) / wave.height,
                    phase_error_deg=math.degrees(phase_error(fit, wave, x)), second_harmonic_m=fit.second_amplitude)
         row["period_s"], _ = phase_drift_period(t, eta, wave.period, (t0, t1))
-    xs = [_gauge_x(case, name) for name in pair]
+    xs = [gauge_x(case, name) for name in pair]
     if all(v is not None for v in xs) and all(name in probes for name in pair):
         a, b = probes[pair[0]], probes[pair[1]]
         w0, w1, m = steady_window(min(float(a[-1, 0]), float(b[-1, 0])), wave, max(xs))
