@@ -100,7 +100,7 @@ def test_snapshots_draw_the_structure_displaced_at_the_nearest_window_magnified_
 
 def test_impact_periods_of_two_runs_with_their_own_steps():
     # Two records of one pressure signal over the same span, sampled at different (adaptive) steps, give the periods
-    # of either alone: the periods start at the signal's quietest phase.
+    # of either alone: the periods start half a period from the signal's peaks.
     wave = PistonWave(0.15, 1.2, 1.05)
     def signal(t):
         return np.maximum(np.cos(2 * math.pi * t / 1.2), 0.0) ** 8
@@ -111,3 +111,18 @@ def test_impact_periods_of_two_runs_with_their_own_steps():
     both, alone = impact_periods([a, b], wave, 3.5), impact_periods([a], wave, 3.5)
     assert len(both) >= 3 and len(both) == len(alone)
     np.testing.assert_allclose(np.array(both), np.array(alone), atol=1.2 / 50 + 1e-9)
+
+
+def test_impact_periods_put_each_impact_in_the_middle_of_its_period():
+    # A plate's probe: an impact, then suction (the record's lowest phase) right after it, dry for the rest. The
+    # cuts fall half a period from the impacts, not at the suction that follows each.
+    wave = PistonWave(0.15, 1.2, 1.05)
+    t = np.arange(0.0, 20.0, 1e-3)
+    phase = np.mod(t - 0.37, 1.2)
+    p = np.where(phase < 0.02, 2000.0, 0.0) + np.where((phase >= 0.02) & (phase < 0.2), -800.0, 0.0)
+    periods = impact_periods([np.column_stack([t, p])], wave, 3.5)
+    assert len(periods) >= 8
+    for t0, t1 in periods:
+        impact = 0.37 + 1.2 * np.ceil((t0 - 0.37) / 1.2)  # the first impact at or after the cut
+        assert impact < t1
+        assert abs((impact + 0.01) - (t0 + 0.6)) <= 1.2 / 50 + 1e-9, (t0, impact)

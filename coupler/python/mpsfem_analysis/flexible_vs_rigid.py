@@ -2,7 +2,7 @@
 one probe, with per-period peak and impact duration.
 
     python -m mpsfem_analysis.flexible_vs_rigid RIGID_RUN FLEXIBLE_RUN --out PREFIX [--probe p6] [--level 0.1] \
-        [--smooth 0.005] [--windows T0:T1,T0:T1,...]
+        [--smooth 0.005] [--windows T0:T1,T0:T1,...] [--csv IMPACTS_CSV]
 
 RIGID_RUN: a fluid-only plate run (fluid.h5); FLEXIBLE_RUN: the coupled run of the same scene (fluid.h5 and
 interface.h5). Impact periods are those of `./mpsfem plot` (plot.py), taken over
@@ -10,11 +10,14 @@ the time both runs cover, or with --windows the given time windows, one impact e
 impacts, while the wave is still ramping in). Per window: the peak pressure at the probe, of the raw samples and of
 their --smooth running mean (plate_peaks.py), and the impact duration, the length of the stretch around the
 running mean's peak over which it stays above --level times that peak (default 0.1). Writes PREFIX.png
-(displacement, raw pressure and running-mean pressure histories) and PREFIX.md (the table), and prints the table."""
+(displacement, raw pressure and running-mean pressure histories) and PREFIX.md (the table), and prints the table.
+With --csv, one row per plate and window goes into IMPACTS_CSV (IMPACTS_HEADER), replacing the rows of the
+runs' spacing and keeping those of other spacings (docs/results/plate_flexible/impacts.csv holds them all)."""
 
 from __future__ import annotations
 
 import argparse
+import csv
 import sys
 import textwrap
 from pathlib import Path
@@ -65,6 +68,41 @@ def impacts(series: np.ndarray, periods: list[tuple[float, float]], level: float
     return np.array(peaks), np.array(durations)
 
 
+IMPACTS_HEADER = ("plate", "spacing", "period_start", "peak_5ms_kpa", "duration_ms", "raw_peak_kpa")
+
+
+def impact_rows(spacing: float, common: dict[str, np.ndarray], periods: list[tuple[float, float]],
+                level: float) -> list[dict]:
+    """Rows of IMPACTS_HEADER, per plate and window: the peaks of the 5 ms running mean and of the raw samples,
+    and the running mean's impact duration."""
+    rows = []
+    for plate, series in common.items():
+        raw, _ = impacts(series, periods, level)
+        peak, duration = impacts(running_mean(series, 0.005), periods, level)
+        for (t0, _), r, p, d in zip(periods, raw, peak, duration):
+            rows.append({"plate": plate, "spacing": f"{spacing:g}", "period_start": f"{t0:.4f}",
+                         "peak_5ms_kpa": f"{p / 1e3:.4f}", "duration_ms": f"{d * 1e3:.2f}",
+                         "raw_peak_kpa": f"{r / 1e3:.4f}"})
+    return rows
+
+
+def write_impacts_csv(file: Path, spacing: float, rows: list[dict]) -> None:
+    """The rows of this spacing in place of the file's earlier ones of it; other spacings' rows are kept."""
+    kept = []
+    if file.exists():
+        with open(file, newline="") as f:
+            reader = csv.DictReader(f)
+            if tuple(reader.fieldnames or ()) != IMPACTS_HEADER:
+                raise SystemExit(f"{file}: header {reader.fieldnames}, expected {','.join(IMPACTS_HEADER)}")
+            kept = [r for r in reader if float(r["spacing"]) != spacing]
+    ordered = sorted(kept + rows, key=lambda r: (-float(r["spacing"]), r["plate"] != "rigid", float(r["period_start"])))
+    file.parent.mkdir(parents=True, exist_ok=True)
+    with open(file, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=IMPACTS_HEADER, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(ordered)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("rigid", type=Path)
@@ -74,6 +112,7 @@ def main() -> int:
     parser.add_argument("--level", type=float, default=0.1, help="fraction of the peak that bounds an impact")
     parser.add_argument("--windows", help="T0:T1,T0:T1,...: one impact per window [s], instead of the wave periods")
     parser.add_argument("--smooth", type=float, default=0.005, help="running-mean window [s] (default 0.005)")
+    parser.add_argument("--csv", type=Path, help="IMPACTS_CSV: per plate and window, the rows of the runs' spacing")
     args = parser.parse_args()
     case, common = read_pair(args.rigid, args.flexible, args.probe)
     end = min(float(series[-1, 0]) for series in common.values())
@@ -131,6 +170,10 @@ def main() -> int:
     plt.close(fig)
     args.out.with_suffix(".md").write_text(text)
     print(text)
+    if args.csv:
+        write_impacts_csv(args.csv, float(case["fluid"]["spacing"]), impact_rows(float(case["fluid"]["spacing"]),
+                                                                                common, periods, args.level))
+        print(f"impacts of l0 = {case['fluid']['spacing']:g} m in {args.csv}")
     return 0
 
 

@@ -8,10 +8,11 @@ RUN/interface.h5. Writes what the run has data for:
   std and count. Impact periods (needs [wavemaker]): the record from t_s = t_r + x_lead / c_g + T is cut
   into whole wave periods T, where t_r = ramp_periods T is the paddle's fade-in, x_lead the smallest x of the
   pressure probes and c_g the group speed: t_r + x_lead / c_g is when the fully faded-in wave reaches the
-  plate, and one more period skips that first arrival. The cuts are placed at the phase (modulo T, in T/50
-  bins, over t >= t_s) where the largest pressure over all probes is lowest on average, so that no impact is
-  split between two periods; the first cut is the first such phase at or after t_s, and only complete
-  periods count. Per period and probe the maximum pressure is taken; mean, sample std and count per probe.
+  plate, and one more period skips that first arrival. The cuts are placed half a period from the phase
+  (modulo T, in T/50 bins, over t >= t_s) where the largest pressure over all probes is highest on average, so
+  that each impact lies in the middle of its period (the phase where it is lowest is the suction after an impact
+  on a plate, and on a probe that is dry between impacts any phase is as low as another); the first cut is the
+  first such phase at or after t_s, and only complete periods count. Per period and probe the maximum pressure is taken; mean, sample std and count per probe.
 - snapshots.png: particle snapshots coloured by pressure (every fluid particle a dot, wall and dummy
   particles grey, velocity arrows on a subsample), at the snapshots nearest the given times, or else the
   snapshot nearest the largest pressure on the impact probe (p6) after t_s and its two neighbours; zoomed on
@@ -88,8 +89,8 @@ def impact_periods(series: list[np.ndarray], wave: PistonWave, x_lead: float, bi
     index = np.minimum((phase / period * bins).astype(int), bins - 1)
     count = np.bincount(index, minlength=bins)
     total = np.bincount(index, weights=top[late], minlength=bins)
-    mean = np.where(count > 0, total / np.maximum(count, 1), np.inf)
-    offset = (int(np.argmin(mean)) + 0.5) / bins * period
+    mean = np.where(count > 0, total / np.maximum(count, 1), -np.inf)
+    offset = np.mod((int(np.argmax(mean)) + 0.5) / bins * period + 0.5 * period, period)
     cuts = []
     t0 = start + offset
     while t0 + period <= t[-1] + 1e-9:
@@ -115,7 +116,7 @@ def _write_peaks(file: Path, probes: list[dict], peaks: dict[str, np.ndarray], p
     with open(file, "w", newline="") as f:
         f.write(f"# average peak pressure per impact period [Pa]; {FILTER_NOTE}\n")
         f.write(f"# periods: {len(periods)} of T = {wave.period:g} s from t = {periods[0][0]:.4f} s to "
-                f"{periods[-1][1]:.4f} s (skipped: the ramp and the first full arrival; cuts at the quietest phase)\n"
+                f"{periods[-1][1]:.4f} s (skipped: the ramp and the first full arrival; cuts half a period from the impacts)\n"
                 if periods else "# periods: none complete after the ramp and the first arrival\n")
         w = csv.writer(f)
         w.writerow(["probe", "x", "y", "mean_peak_Pa", "std_peak_Pa", "count"])
