@@ -387,7 +387,7 @@ class AmgCgSolver final : public PressureSolver {
     // again. (A wave tank, whose surface particles change every step, did this before its new unknowns got
     // coupled Jacobi steps: 20-30 iterations with a hierarchy one step old against 13-14 with a fresh one.)
     if (failed_at_once) build_each_step_ = kBuildEachStepFor;
-    report.residual = relative_residual(a, b, x);
+    report.residual = std::sqrt(residual_squared_) / b.norm();  // the last solve's own check: no second product
     return report;
   }
 
@@ -532,6 +532,7 @@ class AmgCgSolver final : public PressureSolver {
         r[i] = b[i] - r[i];
         rr += r[i] * r[i];
       }
+      residual_squared_ = rr;  // of the true residual b - A x
       if (rr <= bound) return true;
       if (iterations >= limit) return false;
       precondition(a, r_, z_);
@@ -558,7 +559,8 @@ class AmgCgSolver final : public PressureSolver {
       }
     }
     r_.noalias() = a * x;
-    return (b - r_).squaredNorm() <= bound;
+    residual_squared_ = (b - r_).squaredNorm();
+    return residual_squared_ <= bound;
   }
 
   static constexpr int kSampleStride = 16;
@@ -567,6 +569,7 @@ class AmgCgSolver final : public PressureSolver {
   double tolerance_;
   int max_iterations_;
   std::unique_ptr<AmgHierarchy> hierarchy_;
+  double residual_squared_ = 0.0;  // |b - A x|^2 at the end of the last conjugate_gradients
   bool stale_ = false;
   int fresh_iterations_ = 0;  // the fewest of a solve with this hierarchy
   int lost_iterations_ = 0;   // those it cost beyond fresh_iterations_ since
