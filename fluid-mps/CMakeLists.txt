@@ -89,9 +89,9 @@ fluid_test(hydrostatic fluid ONE_PROCESS)
 # (docs/notes/2026-12-25-wall-pressure-scatter.md).
 fluid_test(wall_pressure fluid ONE_PROCESS)
 set_tests_properties(fluid.wall_pressure PROPERTIES WILL_FAIL TRUE)
-# The still tank's level after 5 s: issue 29's seventh criterion, its hydrostatic part (default suite; 36 s). An
-# expected failure: the level rises 1.1 mm against the 1 mm asked (3.8 mm before the source's number density over
-# 4 l0: docs/notes/2026-12-24-number-density-over-the-wider-radius.md).
+# The still tank's level after 5 s, from three starts: issue 29's seventh criterion, its hydrostatic part (default
+# suite; 2 min). An expected failure: the level rises 0.99 / 0.97 / 1.52 mm against the 1 mm asked (2026-12-25; the
+# particle shifting's: without it 0.05-0.31 mm, docs/notes/2026-12-25-alternating-pressure-warm-start.md).
 fluid_test(volume fluid ONE_PROCESS)
 set_tests_properties(fluid.volume PROPERTIES WILL_FAIL TRUE)
 # The momentum balance between the fluid and a held block: issue 29's second criterion (default suite; seconds). An
