@@ -90,7 +90,7 @@ fluid_test(hydrostatic fluid ONE_PROCESS)
 fluid_test(wall_pressure fluid ONE_PROCESS)
 set_tests_properties(fluid.wall_pressure PROPERTIES WILL_FAIL TRUE)
 # The still tank's level after 5 s, from three starts: issue 29's seventh criterion, its hydrostatic part (default
-# suite; 2 min). An expected failure: the level rises 0.99 / 0.97 / 1.52 mm against the 1 mm asked (2026-12-25; the
+# suite; 2 min). An expected failure: the level rises 1.14 / 0.90 / 1.41 mm against the 1 mm asked (2026-12-25; the
 # particle shifting's: without it 0.05-0.31 mm, docs/notes/2026-12-25-alternating-pressure-warm-start.md).
 fluid_test(volume fluid ONE_PROCESS)
 set_tests_properties(fluid.volume PROPERTIES WILL_FAIL TRUE)

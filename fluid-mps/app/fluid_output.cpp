@@ -21,7 +21,6 @@ ParticleSnapshot copy_for_snapshot(const Simulation& sim) {
   s.time = sim.time();
   s.step = sim.steps();
   s.pressure = p.pressure;
-  s.previous_pressure = p.previous_pressure;
   s.position.resize(2 * n);
   s.velocity.resize(2 * n);
   for (std::vector<std::int64_t>* column : {&s.kind, &s.free_surface, &s.id, &s.body}) column->resize(n);
@@ -48,8 +47,6 @@ void write_snapshot(const fs::path& path, const ParticleSnapshot& s) {
   out.fixed("position", s.position, {n, 2});
   out.fixed("velocity", s.velocity, {n, 2});
   out.fixed("pressure", s.pressure, {n});
-  // The next solve starts from it (simulation.cpp): a run resumed here goes on as the one that wrote it.
-  out.fixed("previous_pressure", s.previous_pressure, {n});
   out.fixed("kind", s.kind, {n});
   out.fixed("free_surface", s.free_surface, {n});
   out.fixed("id", s.id, {n});

@@ -19,7 +19,7 @@ struct ParticleSnapshot {
   double time = 0.0;
   long step = 0;
   std::vector<double> position, velocity;  // x, y per particle
-  std::vector<double> pressure, previous_pressure;
+  std::vector<double> pressure;
   std::vector<std::int64_t> kind, free_surface, id, body;
   std::size_t size() const { return pressure.size(); }
 };

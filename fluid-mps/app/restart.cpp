@@ -63,9 +63,6 @@ RestartPoint read_snapshot(const fs::path& path) {
   const auto position = read_dataset<double>(file.id, "position", H5T_NATIVE_DOUBLE, 2 * n);
   const auto velocity = read_dataset<double>(file.id, "velocity", H5T_NATIVE_DOUBLE, 2 * n);
   const auto pressure = read_dataset<double>(file.id, "pressure", H5T_NATIVE_DOUBLE, n);
-  // Snapshots written before it was kept have none: such a run starts its first solve from the last pressure.
-  const bool has_previous = H5Lexists(file.id, "previous_pressure", H5P_DEFAULT) > 0;
-  const auto previous = has_previous ? read_dataset<double>(file.id, "previous_pressure", H5T_NATIVE_DOUBLE, n) : pressure;
   const auto kind = read_dataset<std::int64_t>(file.id, "kind", H5T_NATIVE_INT64, n);
   const auto body = read_dataset<std::int64_t>(file.id, "body", H5T_NATIVE_INT64, n);
   const auto id = read_dataset<std::int64_t>(file.id, "id", H5T_NATIVE_INT64, n);
@@ -78,7 +75,6 @@ RestartPoint read_snapshot(const fs::path& path) {
     p.add({position[2 * i], position[2 * i + 1]}, static_cast<Kind>(kind[i]), static_cast<int>(body[i]));
     p.velocity[i] = {velocity[2 * i], velocity[2 * i + 1]};
     p.pressure[i] = pressure[i];
-    p.previous_pressure[i] = previous[i];
   }
   p.restore_ids(id);
   return point;

@@ -17,7 +17,6 @@ void Particles::add(const Vec2& at, Kind which, int body_index) {
   position.push_back(at);
   velocity.push_back(Vec2::Zero());
   pressure.push_back(0.0);
-  previous_pressure.push_back(0.0);
   number_density.push_back(0.0);
   kind.push_back(which);
   body.push_back(body_index);
@@ -39,7 +38,6 @@ void for_each_array(Particles& p, Fn&& fn) {
   fn(p.position);
   fn(p.velocity);
   fn(p.pressure);
-  fn(p.previous_pressure);
   fn(p.number_density);
   fn(p.kind);
   fn(p.body);

@@ -95,11 +95,7 @@ void Simulation::assemble_pressure_system(double dt, StepReport& report) {
   const auto& unknowns = poisson_.particle_of_unknown;
   report.unknowns = static_cast<int>(unknowns.size());
   pressure_unknowns_.resize(report.unknowns);
-  // The solve starts from the pressure of the step before last, not the last: the scheme's pressure alternates from
-  // one step to the next (METHOD.md, "known not to hold"), so the earlier one is the closer guess (7.0 against 8.8
-  // iterations in the still-tank benchmark; in moving flow about the same either way).
-  if (particles_.previous_pressure.size() != particles_.size()) particles_.previous_pressure = particles_.pressure;
-  for (int k = 0; k < report.unknowns; ++k) pressure_unknowns_[k] = particles_.previous_pressure[unknowns[k]];
+  for (int k = 0; k < report.unknowns; ++k) pressure_unknowns_[k] = particles_.pressure[unknowns[k]];  // warm start
   report.ms_assembly = watch.lap_ms();
 }
 
@@ -117,7 +113,6 @@ StepReport Simulation::step(double dt) {
   report.ms_solve = watch.lap_ms();
   check_pressure_residual(settings_.time, report.ppe.residual, report.ppe.iterations, solver_->name(), steps_, time_);
 
-  particles_.previous_pressure = particles_.pressure;
   for (int k = 0; k < report.unknowns; ++k) particles_.pressure[unknowns[k]] = pressure_unknowns_[k];
   // Shifts come from this step's arrangement (the neighbour distances are those of r^n) and are added after the move.
   // Both they and the pair term act per nominal step ([time] dt), however an interval is cut into steps.

@@ -33,7 +33,6 @@ struct Particles {
   std::vector<Vec2> position;
   std::vector<Vec2> velocity;
   std::vector<double> pressure;
-  std::vector<double> previous_pressure;  // the step before's: the next pressure solve starts from it
   std::vector<double> number_density;
   std::vector<Kind> kind;
   std::vector<int> body;                    // index of the body; kNoBody for fluid and tank, kPaddleBody for the paddle
