@@ -53,19 +53,19 @@ def test_the_soft_plate_records_show_the_papers_finding(measured):
     by_spacing: dict[float, dict[str, list[dict]]] = {}
     for row in rows:
         by_spacing.setdefault(float(row["spacing"]), {}).setdefault(row["plate"], []).append(row)
+    means = {}  # spacing -> (mean 5 ms peak, mean duration, periods), by plate
     for spacing, plates in sorted(by_spacing.items()):
         starts = {plate: [r["period_start"] for r in plate_rows] for plate, plate_rows in plates.items()}
         assert set(starts) == {"rigid", "flexible"} and starts["rigid"] == starts["flexible"], (spacing, starts)
-        peak = {p: float(np.mean([float(r["peak_5ms_kpa"]) for r in plate_rows])) for p, plate_rows in plates.items()}
-        duration = {p: float(np.mean([float(r["duration_ms"]) for r in plate_rows])) for p, plate_rows in plates.items()}
-        measured(f"l0 = {spacing:g} m, {len(starts['rigid'])} periods: {peak['flexible']:.2f} against "
+        mean = lambda column: {p: float(np.mean([float(r[column]) for r in v])) for p, v in plates.items()}
+        means[spacing] = (mean("peak_5ms_kpa"), mean("duration_ms"), len(starts["rigid"]))
+        peak, duration, periods = means[spacing]
+        measured(f"l0 = {spacing:g} m, {periods} periods: {peak['flexible']:.2f} against "
                  f"{peak['rigid']:.2f} kPa, {duration['flexible']:.0f} against {duration['rigid']:.0f} ms")
-    assert PAPER_SPACING in by_spacing, f"{RECORDS.name}: no rows at the paper's l0 = {PAPER_SPACING} m"
-    plates = by_spacing[PAPER_SPACING]
-    assert len(plates["rigid"]) >= 8, "fewer than eight steady periods at 0.01 m"
-    assert_the_papers_finding({p: float(np.mean([float(r["peak_5ms_kpa"]) for r in v])) for p, v in plates.items()},
-                              {p: float(np.mean([float(r["duration_ms"]) for r in v])) for p, v in plates.items()},
-                              len(plates["rigid"]))
+    assert PAPER_SPACING in means, f"{RECORDS.name}: no rows at the paper's l0 = {PAPER_SPACING} m"
+    peak, duration, periods = means[PAPER_SPACING]
+    assert periods >= 8, "fewer than eight steady periods at 0.01 m"
+    assert_the_papers_finding(peak, duration, periods)
 
 
 @pytest.mark.validation
